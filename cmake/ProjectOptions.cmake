@@ -1,0 +1,13 @@
+# hmi_project_target(TARGET): warnings (as errors when HMI_WERROR) for project code only.
+# Third-party headers come in as SYSTEM includes through their imported targets, so their
+# warnings do not count.
+function(hmi_project_target target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                         -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+  if(HMI_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(HMI_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()

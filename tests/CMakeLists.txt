@@ -1,0 +1,21 @@
+# GoogleTest suites, one per library concept, and end-to-end runs of the tools.
+# Everything here builds under the `hmi_tests` target; `ctest` runs it.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_custom_target(hmi_tests)
+
+# hmi_add_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, its tests known to ctest.
+function(hmi_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    HMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HMI_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  hmi_project_target(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_dependencies(hmi_tests ${name})
+endfunction()
+
+hmi_add_test(test_scene_format SOURCES test_scene_format.cpp
+  LIBS stereo::stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
