@@ -4,6 +4,10 @@
 function(hmi_project_target target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
                          -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+  # g++ 12 reports -Wrestrict inside libstdc++'s std::string at -O3 (GCC bug 105329): not ours.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(HMI_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -1,1 +1,2 @@
-# (filled in as the targets land)
+# datasets/: the synthetic scene renderer, sample scenes and (later) importers for real data.
+add_subdirectory(synth)

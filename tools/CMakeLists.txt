@@ -1,1 +1,17 @@
-# (filled in as the targets land)
+# Thin command-line programs: argument parsing, file I/O, progress; the work is in the libraries.
+add_library(tool_common STATIC common/progress.cpp)
+target_include_directories(tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tool_common PUBLIC CLI11::CLI11)
+hmi_project_target(tool_common)
+
+# hmi_add_tool(NAME LIBS...): tools/NAME/main.cpp -> the NAME executable.
+function(hmi_add_tool name)
+  add_executable(${name} ${name}/main.cpp)
+  target_link_libraries(${name} PRIVATE tool_common ${ARGN})
+  hmi_project_target(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+find_package(Threads REQUIRED)
+hmi_add_tool(stripe-synth synth::synth stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
+hmi_add_tool(scene-view stereo::stereo opencv_imgproc opencv_imgcodecs)

@@ -1,0 +1,300 @@
+// Random and preset table-top scenes, and their primitives.
+#include "synth/scene_spec.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace synth {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A small deterministic generator: libstdc++'s distributions are stable, but drawing through
+// one helper keeps the sequence of draws readable.
+class Draw {
+ public:
+  explicit Draw(std::uint64_t seed) : engine_(seed) {}
+  double Uniform(double lo, double hi) {
+    return lo + (hi - lo) * std::uniform_real_distribution<double>(0.0, 1.0)(engine_);
+  }
+  int Integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(engine_); }
+  double Normal(double sigma) {
+    return sigma * std::normal_distribution<double>(0.0, 1.0)(engine_);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+Material RandomMaterial(Draw& draw, ObjectClass object_class) {
+  Material m;
+  switch (object_class) {
+    case ObjectClass::kCup:  // paper: bright and matte
+      m.albedo = draw.Uniform(0.65, 0.9);
+      break;
+    case ObjectClass::kCan:  // printed metal: glossy
+      m.albedo = draw.Uniform(0.3, 0.8);
+      m.specular = draw.Uniform(0.4, 0.8);
+      m.shininess = 60.0;
+      break;
+    case ObjectClass::kMug:  // glazed
+      m.albedo = draw.Uniform(0.3, 0.85);
+      m.specular = draw.Uniform(0.2, 0.5);
+      break;
+    case ObjectClass::kStraw:
+      m.albedo = draw.Uniform(0.6, 0.9);
+      m.specular = 0.2;
+      break;
+    default:
+      m.albedo = draw.Uniform(0.2, 0.9);
+      m.specular = draw.Uniform(0.0, 1.0) < 0.3 ? draw.Uniform(0.1, 0.4) : 0.0;
+      break;
+  }
+  return m;
+}
+
+// Sizes of everyday objects, metres.
+Eigen::Vector3d RandomSize(Draw& draw, ObjectClass object_class) {
+  switch (object_class) {
+    case ObjectClass::kBook:
+      return {draw.Uniform(0.15, 0.24), draw.Uniform(0.10, 0.17), draw.Uniform(0.015, 0.04)};
+    case ObjectClass::kBox:
+      return {draw.Uniform(0.06, 0.15), draw.Uniform(0.05, 0.12), draw.Uniform(0.04, 0.10)};
+    case ObjectClass::kCup: {
+      const double d = draw.Uniform(0.07, 0.09);
+      return {d, d, draw.Uniform(0.08, 0.11)};
+    }
+    case ObjectClass::kMug: {
+      const double d = draw.Uniform(0.075, 0.09);
+      return {d + 0.022, d, draw.Uniform(0.085, 0.10)};
+    }
+    case ObjectClass::kCan: {
+      const double d = draw.Uniform(0.060, 0.068);
+      return {d, d, draw.Uniform(0.10, 0.125)};
+    }
+    case ObjectClass::kStraw: {
+      const double d = draw.Uniform(0.005, 0.008);
+      return {draw.Uniform(0.18, 0.24), d, d};
+    }
+    case ObjectClass::kBall: {
+      const double d = draw.Uniform(0.05, 0.09);
+      return {d, d, d};
+    }
+  }
+  return {0.1, 0.1, 0.1};
+}
+
+ObjectClass RandomClass(Draw& draw) {
+  // Weights: books and boxes are the commonest table-top things.
+  static constexpr std::array<std::pair<ObjectClass, int>, 7> kWeights = {{
+      {ObjectClass::kBook, 2},
+      {ObjectClass::kBox, 3},
+      {ObjectClass::kCup, 2},
+      {ObjectClass::kMug, 1},
+      {ObjectClass::kCan, 2},
+      {ObjectClass::kStraw, 1},
+      {ObjectClass::kBall, 1},
+  }};
+  int pick = draw.Integer(0, 11);
+  for (const auto& [object_class, weight] : kWeights) {
+    if (pick < weight) return object_class;
+    pick -= weight;
+  }
+  return ObjectClass::kBox;
+}
+
+bool FitsAmong(const std::vector<ObjectSpec>& placed, const Eigen::Vector2d& xy, double radius,
+               double gap) {
+  return std::all_of(placed.begin(), placed.end(), [&](const ObjectSpec& other) {
+    return (other.xy - xy).norm() >= radius + FootprintRadius(other) + gap;
+  });
+}
+
+Eigen::Vector2d OwnX(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
+
+}  // namespace
+
+const char* ClassName(ObjectClass object_class) {
+  switch (object_class) {
+    case ObjectClass::kBook:
+      return "book";
+    case ObjectClass::kBox:
+      return "box";
+    case ObjectClass::kCup:
+      return "cup";
+    case ObjectClass::kMug:
+      return "mug";
+    case ObjectClass::kCan:
+      return "can";
+    case ObjectClass::kStraw:
+      return "straw";
+    case ObjectClass::kBall:
+      return "ball";
+  }
+  return "object";
+}
+
+std::optional<ObjectClass> ClassFromName(const std::string& name) {
+  for (const ObjectClass c :
+       {ObjectClass::kBook, ObjectClass::kBox, ObjectClass::kCup, ObjectClass::kMug,
+        ObjectClass::kCan, ObjectClass::kStraw, ObjectClass::kBall}) {
+    if (name == ClassName(c)) return c;
+  }
+  return std::nullopt;
+}
+
+double MugHandleLength(const ObjectSpec& mug) { return mug.size.x() - mug.size.y(); }
+
+double FootprintRadius(const ObjectSpec& object) {
+  return 0.5 * std::hypot(object.size.x(), object.size.y());
+}
+
+SceneSpec MakeRandomScene(std::uint64_t seed, const RandomSceneOptions& options) {
+  Draw draw(seed * 0x9E3779B97F4A7C15ull + 1);
+  SceneSpec spec;
+  spec.name = "random-" + std::to_string(seed);
+  spec.seed = seed;
+  spec.table_albedo = draw.Uniform(0.3, 0.6);
+  const Workspace& ws = options.workspace;
+  const int wanted = draw.Integer(options.min_objects, options.max_objects);
+  for (int attempt = 0; attempt < 40 * wanted && static_cast<int>(spec.objects.size()) < wanted;
+       ++attempt) {
+    ObjectSpec object;
+    object.id = static_cast<int>(spec.objects.size()) + 1;
+    object.object_class = RandomClass(draw);
+    object.size = RandomSize(draw, object.object_class);
+    object.yaw = draw.Uniform(-kPi, kPi);
+    object.material = RandomMaterial(draw, object.object_class);
+    const double r = FootprintRadius(object);
+    if (ws.max_xy.x() - ws.min_xy.x() < 2 * r || ws.max_xy.y() - ws.min_xy.y() < 2 * r) continue;
+    object.xy = {draw.Uniform(ws.min_xy.x() + r, ws.max_xy.x() - r),
+                 draw.Uniform(ws.min_xy.y() + r, ws.max_xy.y() - r)};
+    if (FitsAmong(spec.objects, object.xy, r, ws.gap)) spec.objects.push_back(object);
+  }
+  // Designations alternate between an object's top and a free spot on the table.
+  for (int target = 0; target < options.laser_targets; ++target) {
+    Eigen::Vector3d aim(0.5 * (ws.min_xy.x() + ws.max_xy.x()), 0.0, spec.table_z);
+    if (target % 2 == 0 && !spec.objects.empty()) {
+      const int pick = draw.Integer(0, static_cast<int>(spec.objects.size()) - 1);
+      aim = TopCentre(spec, spec.objects[pick]);
+    } else {
+      for (int attempt = 0; attempt < 200; ++attempt) {
+        const Eigen::Vector2d xy(draw.Uniform(ws.min_xy.x(), ws.max_xy.x()),
+                                 draw.Uniform(ws.min_xy.y(), ws.max_xy.y()));
+        if (FitsAmong(spec.objects, xy, 0.03, 0.0)) {
+          aim = {xy.x(), xy.y(), spec.table_z};
+          break;
+        }
+      }
+    }
+    for (int frame = 0; frame < options.frames_per_target; ++frame) {
+      LaserTarget laser;
+      laser.t = 0.4 + target * options.target_interval + frame * options.frame_interval;
+      // Head tremor: the spot wanders by a millimetre or two during a dwell.
+      laser.aim = aim + Eigen::Vector3d(draw.Normal(0.0015), draw.Normal(0.0015), 0.0);
+      spec.laser.push_back(laser);
+    }
+  }
+  return spec;
+}
+
+std::vector<std::string> PresetNames() { return {"put-that-there", "drinking"}; }
+
+std::optional<SceneSpec> MakePresetScene(const std::string& name, std::uint64_t seed) {
+  SceneSpec spec;
+  spec.name = name;
+  spec.seed = seed;
+  auto dwell = [&spec](double t0, const Eigen::Vector3d& aim) {
+    spec.laser.push_back({t0, aim});
+    spec.laser.push_back({t0 + 0.2, aim + Eigen::Vector3d(0.0012, -0.0008, 0.0)});
+  };
+  if (name == "put-that-there") {
+    ObjectSpec book{1, ObjectClass::kBook, {0.45, 0.10}, 0.30, {0.17, 0.11, 0.025}, {0.70, 0.0}};
+    ObjectSpec box{2, ObjectClass::kBox, {0.63, -0.12}, -0.50, {0.10, 0.07, 0.06}, {0.55, 0.1}};
+    spec.objects = {book, box};
+    dwell(0.4, TopCentre(spec, book));                      // "that": the book
+    dwell(1.4, Eigen::Vector3d(0.68, 0.10, spec.table_z));  // "there": a free spot
+    return spec;
+  }
+  if (name == "drinking") {
+    ObjectSpec straw{1, ObjectClass::kStraw, {0.42, 0.12}, 0.20, {0.21, 0.006, 0.006}, {0.85, 0.2}};
+    ObjectSpec cup{2, ObjectClass::kCup, {0.60, -0.05}, 0.0, {0.08, 0.08, 0.095}, {0.85, 0.0}};
+    spec.objects = {straw, cup};
+    dwell(0.4, TopCentre(spec, straw));                      // "this straw"
+    dwell(1.4, TopCentre(spec, cup));                        // "this cup"
+    dwell(2.6, Eigen::Vector3d(0.36, -0.20, spec.table_z));  // "here": near the user
+    return spec;
+  }
+  return std::nullopt;
+}
+
+Eigen::Vector3d TopCentre(const SceneSpec& spec, const ObjectSpec& object) {
+  Eigen::Vector2d xy = object.xy;
+  if (object.object_class == ObjectClass::kMug) {
+    xy -= 0.5 * MugHandleLength(object) * OwnX(object.yaw);  // the body's axis
+  }
+  return {xy.x(), xy.y(), spec.table_z + object.size.z()};
+}
+
+World BuildWorld(const SceneSpec& spec) {
+  World world;
+  world.Add(MakeTable(spec.table_z, {0.6, 0.0}, {0.75, 0.8}, {spec.table_albedo, 0.0, 40.0}));
+  for (const ObjectSpec& o : spec.objects) {
+    const double z0 = spec.table_z;
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    switch (o.object_class) {
+      case ObjectClass::kBook:
+      case ObjectClass::kBox:
+        world.Add(
+            MakeBox(o.id, {o.xy.x(), o.xy.y(), z0 + o.size.z() / 2}, o.yaw, o.size, o.material));
+        break;
+      case ObjectClass::kCup:
+      case ObjectClass::kCan:
+        world.Add(MakeCylinder(o.id, {o.xy.x(), o.xy.y(), z0 + o.size.z() / 2}, up, o.size.y() / 2,
+                               o.size.z(), o.material));
+        break;
+      case ObjectClass::kMug: {
+        const Eigen::Vector2d u = OwnX(o.yaw);
+        const double radius = o.size.y() / 2, reach = MugHandleLength(o);
+        const Eigen::Vector2d axis_xy = o.xy - 0.5 * reach * u;
+        world.Add(MakeCylinder(o.id, {axis_xy.x(), axis_xy.y(), z0 + o.size.z() / 2}, up, radius,
+                               o.size.z(), o.material));
+        // The handle: a slab that reaches `reach` beyond the body, sunk 3 mm into it.
+        const Eigen::Vector2d handle_xy = axis_xy + (radius + 0.5 * reach - 0.0015) * u;
+        world.Add(MakeBox(o.id, {handle_xy.x(), handle_xy.y(), z0 + 0.55 * o.size.z()}, o.yaw,
+                          {reach + 0.003, 0.012, 0.6 * o.size.z()}, o.material));
+        break;
+      }
+      case ObjectClass::kStraw: {
+        const Eigen::Vector2d u = OwnX(o.yaw);
+        world.Add(MakeCylinder(o.id, {o.xy.x(), o.xy.y(), z0 + o.size.z() / 2}, {u.x(), u.y(), 0.0},
+                               o.size.z() / 2, o.size.x(), o.material));
+        break;
+      }
+      case ObjectClass::kBall:
+        world.Add(MakeSphere(o.id, {o.xy.x(), o.xy.y(), z0 + o.size.z() / 2}, o.size.z() / 2,
+                             o.material));
+        break;
+    }
+  }
+  return world;
+}
+
+std::vector<stereo::TruthObject> TruthObjects(const SceneSpec& spec) {
+  std::vector<stereo::TruthObject> objects;
+  for (const ObjectSpec& o : spec.objects) {
+    stereo::TruthObject t;
+    t.id = o.id;
+    t.class_name = ClassName(o.object_class);
+    t.center = {o.xy.x(), o.xy.y(), spec.table_z + o.size.z() / 2};
+    t.yaw = o.yaw;
+    t.size = o.size;
+    objects.push_back(t);
+  }
+  return objects;
+}
+
+}  // namespace synth
