@@ -246,8 +246,17 @@ RenderedScene RenderScene(const SceneSpec& spec, const RenderOptions& options) {
     }
     truth.laser.push_back(laser);
   }
-  for (const SegmentWithPoints& s : out.segments_left) truth.segments_left.push_back(s.segment);
-  for (const SegmentWithPoints& s : out.segments_right) truth.segments_right.push_back(s.segment);
+  // truth.json keeps x to 1e-4 px: far below any extractor's error, and a third of the text.
+  auto rounded = [](stereo::TruthSegment segment) {
+    for (double& x : segment.x) x = std::round(x * 1e4) / 1e4;
+    return segment;
+  };
+  for (const SegmentWithPoints& s : out.segments_left) {
+    truth.segments_left.push_back(rounded(s.segment));
+  }
+  for (const SegmentWithPoints& s : out.segments_right) {
+    truth.segments_right.push_back(rounded(s.segment));
+  }
   truth.pairs = TruePairs(out.segments_left, out.segments_right, projector);
   return out;
 }

@@ -155,7 +155,8 @@ Rig MakeRig(const RigOptions& options, double table_z) {
     rig.right.camera_from_world = roll * right;
     rig.right.centre += options.vertical_offset * (-down);
   }
-  rig.projector_centre = rig_centre - options.projector_up * down;
+  rig.projector_centre =
+      rig_centre - options.projector_up * down + options.projector_right * right_axis;
   rig.projector_from_world = rig_from_world;
   return rig;
 }

@@ -48,6 +48,7 @@ struct RigOptions {
   double roll = 0.015;               //   the right camera rolled about its axis, radians
   double vertical_offset = 0.008;    //   the right camera raised, metres
   double projector_up = 0.03;        // projector centre above the rig centre, metres
+  double projector_right = 0.0;      // projector centre along the baseline from the rig centre, m
 };
 
 struct ProjectorOptions {
