@@ -22,7 +22,7 @@ struct TruthObject {
   std::string class_name;  // "box", "book", "cup", "mug", "can", "straw", "ball"
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // world, metres
   double yaw = 0.0;  // angle of the object's own x axis to world X about Z, radians
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();    // extent along own x, y, z, metres
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // extent along own x, y, z, metres
 };
 
 struct TruthLaser {
@@ -55,16 +55,25 @@ struct SceneTruth {
   std::vector<TruthPair> pairs;
 };
 
-// truth.json's text.
+// Checks what the JSON types cannot: every number finite, sizes non-negative, object ids >= 1
+// and unique, segment ids unique across left and right, y_first >= 0, laser object >= -1, and
+// every pair naming a left id in segments_left and a right id in segments_right. The message is
+// "SOURCE: JSON.PATH what is wrong" ("truth.json: segments.left[4].x[2] is not a finite
+// number").
+Expected<void> ValidateTruth(const SceneTruth& truth, const std::string& source);
+
+// truth.json's text: one object, laser frame, segment or pair per line; numbers in the shortest
+// form that reads back to the same double.
 std::string TruthJson(const SceneTruth& truth);
 
-// Parses truth.json text; `source` names it in messages.
+// Parses and validates (ValidateTruth) truth.json text; `source` names it in messages. Missing
+// top-level lists read as empty (a real capture may know only some of them).
 Expected<SceneTruth> ParseTruthJson(const std::string& text, const std::string& source);
 
 // Reads FILE (usually SCENE/truth.json).
 Expected<SceneTruth> ReadTruth(const std::filesystem::path& file);
 
-// Writes FILE atomically (temporary file, then rename).
+// Validates (ValidateTruth), then writes FILE atomically (temporary file, then rename).
 Expected<void> WriteTruth(const std::filesystem::path& file, const SceneTruth& truth);
 
 }  // namespace stereo
