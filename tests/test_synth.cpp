@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -320,17 +321,46 @@ TEST(Synth, RandomScenesPlaceObjectsApartInsideTheWorkspace) {
     for (std::size_t i = 0; i < spec.objects.size(); ++i) {
       const ObjectSpec& o = spec.objects[i];
       classes.insert(synth::ClassName(o.object_class));
-      const double r = synth::FootprintRadius(o);
-      EXPECT_GE(o.xy.x() - r, options.workspace.min_xy.x() - 1e-12);
-      EXPECT_LE(o.xy.y() + r, options.workspace.max_xy.y() + 1e-12);
+      // Every footprint corner inside the workspace.
+      for (const double sx : {-0.5, 0.5}) {
+        for (const double sy : {-0.5, 0.5}) {
+          const Eigen::Vector2d corner =
+              o.xy + Eigen::Rotation2Dd(o.yaw) * Eigen::Vector2d(sx * o.size.x(), sy * o.size.y());
+          EXPECT_GE(corner.x(), options.workspace.min_xy.x() - 1e-9);
+          EXPECT_LE(corner.x(), options.workspace.max_xy.x() + 1e-9);
+          EXPECT_GE(corner.y(), options.workspace.min_xy.y() - 1e-9);
+          EXPECT_LE(corner.y(), options.workspace.max_xy.y() + 1e-9);
+        }
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        EXPECT_FALSE(synth::FootprintsOverlap(o, spec.objects[j], options.workspace.gap));
+      }
+      // The renderer's own rule agrees with sampled points: no point of one footprint lies in
+      // another.
       for (std::size_t j = 0; j < i; ++j) {
         const ObjectSpec& other = spec.objects[j];
-        EXPECT_GE((o.xy - other.xy).norm(),
-                  r + synth::FootprintRadius(other) + options.workspace.gap - 1e-12);
+        const Eigen::Rotation2Dd to_other(-other.yaw);
+        for (double u = -0.5; u <= 0.5; u += 0.125) {
+          for (double v = -0.5; v <= 0.5; v += 0.125) {
+            const Eigen::Vector2d p =
+                o.xy + Eigen::Rotation2Dd(o.yaw) * Eigen::Vector2d(u * o.size.x(), v * o.size.y());
+            const Eigen::Vector2d q = to_other * (p - other.xy);
+            EXPECT_FALSE(std::abs(q.x()) < other.size.x() / 2 &&
+                         std::abs(q.y()) < other.size.y() / 2);
+          }
+        }
       }
     }
   }
   EXPECT_EQ(classes.size(), 7u);
+  // Eight objects fit when eight are asked for, on most seeds.
+  synth::RandomSceneOptions eight;
+  eight.min_objects = eight.max_objects = 8;
+  int full = 0;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    full += synth::MakeRandomScene(seed, eight).objects.size() == 8u ? 1 : 0;
+  }
+  EXPECT_GE(full, 45);
 }
 
 }  // namespace

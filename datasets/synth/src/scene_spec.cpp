@@ -106,14 +106,44 @@ ObjectClass RandomClass(Draw& draw) {
   return ObjectClass::kBox;
 }
 
-bool FitsAmong(const std::vector<ObjectSpec>& placed, const Eigen::Vector2d& xy, double radius,
-               double gap) {
-  return std::all_of(placed.begin(), placed.end(), [&](const ObjectSpec& other) {
-    return (other.xy - xy).norm() >= radius + FootprintRadius(other) + gap;
+Eigen::Vector2d OwnX(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
+
+// The footprint rectangle's half extent along world X and Y.
+Eigen::Vector2d WorldHalfExtent(const ObjectSpec& o) {
+  const double c = std::abs(std::cos(o.yaw)), s = std::abs(std::sin(o.yaw));
+  const double hx = o.size.x() / 2, hy = o.size.y() / 2;
+  return {c * hx + s * hy, s * hx + c * hy};
+}
+
+// Separating-axis test of two footprint rectangles grown by gap / 2 each.
+bool RectanglesOverlap(const ObjectSpec& a, const ObjectSpec& b, double gap) {
+  const Eigen::Vector2d axes[4] = {OwnX(a.yaw), OwnX(a.yaw + kPi / 2), OwnX(b.yaw),
+                                   OwnX(b.yaw + kPi / 2)};
+  const Eigen::Vector2d d = b.xy - a.xy;
+  auto radius = [gap](const ObjectSpec& o, const Eigen::Vector2d& axis) {
+    const Eigen::Vector2d u = OwnX(o.yaw), v = OwnX(o.yaw + kPi / 2);
+    return (o.size.x() / 2 + gap / 2) * std::abs(u.dot(axis)) +
+           (o.size.y() / 2 + gap / 2) * std::abs(v.dot(axis));
+  };
+  for (const Eigen::Vector2d& axis : axes) {
+    if (std::abs(d.dot(axis)) > radius(a, axis) + radius(b, axis)) return false;
+  }
+  return true;
+}
+
+bool FitsAmong(const std::vector<ObjectSpec>& placed, const ObjectSpec& candidate, double gap) {
+  return std::none_of(placed.begin(), placed.end(), [&](const ObjectSpec& other) {
+    return RectanglesOverlap(candidate, other, gap);
   });
 }
 
-Eigen::Vector2d OwnX(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
+// A free table spot: at least `clearance` from every footprint.
+bool SpotIsFree(const std::vector<ObjectSpec>& placed, const Eigen::Vector2d& xy,
+                double clearance) {
+  ObjectSpec spot;
+  spot.xy = xy;
+  return FitsAmong(placed, spot, 2 * clearance);
+}
 
 }  // namespace
 
@@ -146,6 +176,10 @@ std::optional<ObjectClass> ClassFromName(const std::string& name) {
   return std::nullopt;
 }
 
+bool FootprintsOverlap(const ObjectSpec& a, const ObjectSpec& b, double gap) {
+  return RectanglesOverlap(a, b, gap);
+}
+
 double MugHandleLength(const ObjectSpec& mug) { return mug.size.x() - mug.size.y(); }
 
 double FootprintRadius(const ObjectSpec& object) {
@@ -160,7 +194,7 @@ SceneSpec MakeRandomScene(std::uint64_t seed, const RandomSceneOptions& options)
   spec.table_albedo = draw.Uniform(0.3, 0.6);
   const Workspace& ws = options.workspace;
   const int wanted = draw.Integer(options.min_objects, options.max_objects);
-  for (int attempt = 0; attempt < 40 * wanted && static_cast<int>(spec.objects.size()) < wanted;
+  for (int attempt = 0; attempt < 100 * wanted && static_cast<int>(spec.objects.size()) < wanted;
        ++attempt) {
     ObjectSpec object;
     object.id = static_cast<int>(spec.objects.size()) + 1;
@@ -168,11 +202,11 @@ SceneSpec MakeRandomScene(std::uint64_t seed, const RandomSceneOptions& options)
     object.size = RandomSize(draw, object.object_class);
     object.yaw = draw.Uniform(-kPi, kPi);
     object.material = RandomMaterial(draw, object.object_class);
-    const double r = FootprintRadius(object);
-    if (ws.max_xy.x() - ws.min_xy.x() < 2 * r || ws.max_xy.y() - ws.min_xy.y() < 2 * r) continue;
-    object.xy = {draw.Uniform(ws.min_xy.x() + r, ws.max_xy.x() - r),
-                 draw.Uniform(ws.min_xy.y() + r, ws.max_xy.y() - r)};
-    if (FitsAmong(spec.objects, object.xy, r, ws.gap)) spec.objects.push_back(object);
+    const Eigen::Vector2d half = WorldHalfExtent(object);
+    if ((ws.max_xy - ws.min_xy - 2 * half).minCoeff() < 0.0) continue;
+    object.xy = {draw.Uniform(ws.min_xy.x() + half.x(), ws.max_xy.x() - half.x()),
+                 draw.Uniform(ws.min_xy.y() + half.y(), ws.max_xy.y() - half.y())};
+    if (FitsAmong(spec.objects, object, ws.gap)) spec.objects.push_back(object);
   }
   // Designations alternate between an object's top and a free spot on the table.
   for (int target = 0; target < options.laser_targets; ++target) {
@@ -184,7 +218,7 @@ SceneSpec MakeRandomScene(std::uint64_t seed, const RandomSceneOptions& options)
       for (int attempt = 0; attempt < 200; ++attempt) {
         const Eigen::Vector2d xy(draw.Uniform(ws.min_xy.x(), ws.max_xy.x()),
                                  draw.Uniform(ws.min_xy.y(), ws.max_xy.y()));
-        if (FitsAmong(spec.objects, xy, 0.03, 0.0)) {
+        if (SpotIsFree(spec.objects, xy, 0.03)) {
           aim = {xy.x(), xy.y(), spec.table_z};
           break;
         }

@@ -40,6 +40,9 @@ double MugHandleLength(const ObjectSpec& mug);
 // Radius of a circle around xy that holds the object's footprint.
 double FootprintRadius(const ObjectSpec& object);
 
+// True when the footprint rectangles of a and b (each grown by gap / 2) overlap.
+bool FootprintsOverlap(const ObjectSpec& a, const ObjectSpec& b, double gap);
+
 struct LaserTarget {
   double t = 0.0;                                 // frame time, seconds
   Eigen::Vector3d aim = Eigen::Vector3d::Zero();  // the point the user aims at (world)
@@ -72,7 +75,8 @@ struct RandomSceneOptions {
   Workspace workspace;
 };
 
-// A random scene, deterministic in `seed`: 1 to 8 objects without overlap, laser targets on
+// A random scene, deterministic in `seed`: 1 to 8 objects whose footprint rectangles are apart
+// by the workspace gap and inside it, laser targets on
 // object tops and free table spots. Fewer objects than asked are placed when they do not fit.
 SceneSpec MakeRandomScene(std::uint64_t seed, const RandomSceneOptions& options = {});
 

@@ -1,0 +1,217 @@
+// End-to-end runs of stripe-synth and scene-view as a user runs them: exit codes, one-line
+// messages that name the bad value or file, and nothing half-written left behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "stereo/file_io.hpp"
+#include "stereo/scene.hpp"
+#include "stereo/truth.hpp"
+#include "temp_folder.hpp"
+
+namespace fs = std::filesystem;
+using stereo::testing::Contains;
+using stereo::testing::TempFolder;
+
+namespace {
+
+struct ToolRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs PROGRAM ARGS with stdout and stderr captured in files of `scratch`.
+ToolRun RunTool(const std::string& program, const std::string& args, const fs::path& scratch) {
+  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string command =
+      "'" + program + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  ToolRun run;
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = stereo::ReadTextFile(out).has_value() ? *stereo::ReadTextFile(out) : "";
+  run.err = stereo::ReadTextFile(err).has_value() ? *stereo::ReadTextFile(err) : "";
+  fs::remove(out);
+  fs::remove(err);
+  return run;
+}
+
+ToolRun Synth(const std::string& args, const fs::path& scratch) {
+  return RunTool(STRIPE_SYNTH, args, scratch);
+}
+ToolRun View(const std::string& args, const fs::path& scratch) {
+  return RunTool(SCENE_VIEW, args, scratch);
+}
+
+int Lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(StripeSynth, RendersAPresetThatTheReaderAccepts) {
+  // One scene at --out: scene.yaml, every image and truth.json, readable by libstereo.
+  TempFolder tmp;
+  const fs::path scene = tmp / "ptt";
+  const ToolRun run =
+      Synth("--out '" + scene.string() + "' --preset put-that-there --supersample 1", tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto read = stereo::ReadScene(scene);
+  ASSERT_TRUE(read.has_value()) << read.error().message;
+  EXPECT_EQ(read->laser.size(), 4u);
+  EXPECT_TRUE(read->ambient.has_value());
+  const auto truth = stereo::ReadTruth(scene / "truth.json");
+  ASSERT_TRUE(truth.has_value()) << truth.error().message;
+  ASSERT_EQ(truth->objects.size(), 2u);
+  EXPECT_EQ(truth->objects[0].class_name, "book");
+  EXPECT_EQ(truth->objects[1].class_name, "box");
+  EXPECT_GT(truth->pairs.size(), 30u);
+}
+
+TEST(StripeSynth, RendersADatasetOneFolderPerSeed) {
+  // --count K: K scene folders named by seed, and synth.json with the command that made them.
+  TempFolder tmp;
+  const fs::path dataset = tmp / "set";
+  const ToolRun run = Synth(
+      "--out '" + dataset.string() + "' --seed 10 --count 3 --jobs 2 --supersample 1 --objects 2",
+      tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(TempFolder::Listing(dataset), "seed-000010 seed-000011 seed-000012 synth.json");
+  for (const char* name : {"seed-000010", "seed-000011", "seed-000012"}) {
+    const auto read = stereo::ReadScene(dataset / name, {.load_images = false});
+    EXPECT_TRUE(read.has_value()) << read.error().message;
+    const auto truth = stereo::ReadTruth(dataset / name / "truth.json");
+    ASSERT_TRUE(truth.has_value()) << truth.error().message;
+    EXPECT_EQ(truth->objects.size(), 2u);
+  }
+  EXPECT_TRUE(Contains(*stereo::ReadTextFile(dataset / "synth.json"), "\"first_seed\": 10"));
+}
+
+TEST(StripeSynth, SameSeedWritesTheSameFiles) {
+  // Two runs with one seed give byte-identical images and truth.
+  TempFolder tmp;
+  for (const char* name : {"a", "b"}) {
+    ASSERT_EQ(
+        Synth("--out '" + (tmp / name).string() + "' --seed 77 --supersample 1", tmp.path()).code,
+        0);
+  }
+  for (const char* file : {"stripes_left.png", "laser_on_r1.png", "truth.json", "scene.yaml"}) {
+    EXPECT_EQ(*stereo::ReadTextFile(tmp / "a" / file), *stereo::ReadTextFile(tmp / "b" / file))
+        << file;
+  }
+}
+
+TEST(StripeSynth, BadArgumentsExitTwoWithOneLineAndWriteNothing) {
+  // Each bad value: exit code 2, one line on stderr naming the option, no output folder.
+  TempFolder tmp;
+  const fs::path out = tmp / "never";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--noise -1", "--noise"},
+      {"--preset nope", "nope"},
+      {"--distortion 0.1,0.2", "--distortion"},
+      {"--stripes 0", "--stripes"},
+      {"--size 10x10", "--size"},
+      {"--size big", "--size"},
+      {"--objects 9", "--objects"},
+      {"--count -2", "--count"},
+      {"--supersample 0", "--supersample"},
+      {"--tilt 95", "--tilt"},
+      {"--frobnicate", "frobnicate"},
+      {"--seed notanumber", "--seed"},
+  };
+  for (const auto& [args, named] : cases) {
+    const ToolRun run = Synth("--out '" + out.string() + "' " + args, tmp.path());
+    EXPECT_EQ(run.code, 2) << args << ": " << run.err;
+    EXPECT_EQ(Lines(run.err), 1) << args << ": " << run.err;
+    EXPECT_TRUE(Contains(run.err, named)) << args;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  const ToolRun missing = Synth("--seed 3", tmp.path());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_TRUE(Contains(missing.err, "--out"));
+}
+
+TEST(StripeSynth, RefusesAFolderInUseUnlessOverwriteIsGiven) {
+  // A non-empty --out is left exactly as it was; with --overwrite it is replaced whole.
+  TempFolder tmp;
+  const fs::path out = tmp / "mine";
+  fs::create_directories(out);
+  ASSERT_TRUE(stereo::WriteFileAtomically(out / "notes.txt", "my notes").has_value());
+  const ToolRun refused = Synth("--out '" + out.string() + "' --supersample 1", tmp.path());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_TRUE(Contains(refused.err, "--overwrite"));
+  EXPECT_EQ(TempFolder::Listing(out), "notes.txt");
+  EXPECT_EQ(TempFolder::Listing(tmp.path()), "mine");
+  const ToolRun replaced =
+      Synth("--out '" + out.string() + "' --supersample 1 --overwrite", tmp.path());
+  ASSERT_EQ(replaced.code, 0) << replaced.err;
+  EXPECT_FALSE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(stereo::ReadScene(out).has_value());
+  EXPECT_EQ(TempFolder::Listing(tmp.path()), "mine");  // no staging folder left beside it
+}
+
+class SceneViewTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = tmp_ / "scene";
+    ASSERT_EQ(
+        Synth("--out '" + scene_.string() + "' --seed 5 --supersample 1 --laser 1", tmp_.path())
+            .code,
+        0);
+  }
+  TempFolder tmp_;
+  fs::path scene_;
+};
+
+TEST_F(SceneViewTest, PrintsTheSceneAndDrawsIt) {
+  // A good scene: a summary on stdout and a side-by-side picture twice the image width.
+  const fs::path png = tmp_ / "view.png";
+  const ToolRun run = View("'" + scene_.string() + "' --png '" + png.string() + "'", tmp_.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(Contains(run.out, "640x486"));
+  EXPECT_TRUE(Contains(run.out, "true pairs"));
+  const cv::Mat picture = cv::imread(png.string());
+  EXPECT_EQ(picture.cols, 2 * 640);
+  EXPECT_EQ(picture.rows, 486);
+}
+
+TEST_F(SceneViewTest, BadScenesExitTwoNamingTheFile) {
+  // Missing folder, corrupt image, wrong-size image, wrong format tag: exit 2, one line naming
+  // the file, no picture written.
+  const fs::path png = tmp_ / "view.png";
+  auto view = [&](const fs::path& folder) {
+    return View("'" + folder.string() + "' --png '" + png.string() + "'", tmp_.path());
+  };
+  ToolRun run = view(tmp_ / "absent");
+  EXPECT_EQ(run.code, 2);
+  EXPECT_TRUE(Contains(run.err, "absent"));
+
+  const std::string good_left = *stereo::ReadTextFile(scene_ / "stripes_left.png");
+  ASSERT_TRUE(stereo::WriteFileAtomically(scene_ / "stripes_left.png", good_left.substr(0, 300))
+                  .has_value());
+  run = view(scene_);
+  EXPECT_EQ(run.code, 2);
+  EXPECT_EQ(Lines(run.err), 1) << run.err;
+  EXPECT_TRUE(Contains(run.err, "stripes_left.png"));
+
+  cv::imwrite((scene_ / "stripes_left.png").string(), cv::Mat(100, 120, CV_8UC1, cv::Scalar(9)));
+  run = view(scene_);
+  EXPECT_EQ(run.code, 2);
+  EXPECT_TRUE(Contains(run.err, "stripes_left.png"));
+  EXPECT_TRUE(Contains(run.err, "120"));
+
+  ASSERT_TRUE(stereo::WriteFileAtomically(scene_ / "stripes_left.png", good_left).has_value());
+  std::string yaml = *stereo::ReadTextFile(scene_ / "scene.yaml");
+  yaml.replace(yaml.find("stripe-scene/1"), 14, "stripe-scene/9");
+  ASSERT_TRUE(stereo::WriteFileAtomically(scene_ / "scene.yaml", yaml).has_value());
+  run = view(scene_);
+  EXPECT_EQ(run.code, 2);
+  EXPECT_TRUE(Contains(run.err, "scene.yaml"));
+  EXPECT_TRUE(Contains(run.err, "format"));
+  EXPECT_FALSE(fs::exists(png));
+}
+
+}  // namespace
