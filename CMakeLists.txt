@@ -58,8 +58,10 @@ endif()
 
 # Install rules: find_package(StripeHMI) gives stereo::stereo, synth::synth and plan::plan.
 include(CMakePackageConfigHelpers)
-install(EXPORT StripeHMITargets FILE StripeHMITargets.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/StripeHMI)
+foreach(library stereo synth plan)
+  install(EXPORT StripeHMI-${library} NAMESPACE ${library}:: FILE StripeHMI-${library}.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/StripeHMI)
+endforeach()
 configure_package_config_file(cmake/StripeHMIConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/StripeHMIConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/StripeHMI)

@@ -11,7 +11,7 @@ target_include_directories(plan PUBLIC
 target_link_libraries(plan PUBLIC stereo::stereo Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 hmi_project_target(plan)
 
-install(TARGETS plan EXPORT StripeHMITargets
+install(TARGETS plan EXPORT StripeHMI-plan
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/plan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

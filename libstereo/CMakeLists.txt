@@ -15,7 +15,7 @@ target_link_libraries(stereo
   PRIVATE opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json)
 hmi_project_target(stereo)
 
-install(TARGETS stereo EXPORT StripeHMITargets
+install(TARGETS stereo EXPORT StripeHMI-stereo
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/stereo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

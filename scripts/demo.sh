@@ -3,15 +3,19 @@
 #
 #   bash scripts/demo.sh
 #
-# For now the pipeline is the scene format and the renderer: it renders the paper's
-# "put that there" scene, reads it back with libstereo's reader and draws it with its truth.
+# For now the pipeline is the scene format and the renderer: it reads the bundled "put that
+# there" scene with libstereo's reader and draws it with its truth, then renders a new random
+# scene with stripe-synth and draws that.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cmake --preset release -DHMI_BUILD_TESTS=OFF -DHMI_BUILD_BENCH=OFF >/dev/null
+cmake --preset release >/dev/null
 cmake --build --preset release --target stripe-synth scene-view
 out=build/demo
 mkdir -p "$out"
-build/release/tools/stripe-synth --out "$out/put-that-there" --preset put-that-there --seed 1 --overwrite
-build/release/tools/scene-view "$out/put-that-there" --png "$out/put-that-there.png"
-echo "demo: the rendered scene is in $out/put-that-there, its picture in $out/put-that-there.png"
+echo "== the bundled sample scene"
+build/release/tools/scene-view datasets/samples/put-that-there --png "$out/put-that-there.png"
+echo "== a new random scene"
+build/release/tools/stripe-synth --out "$out/random-1" --seed 1 --overwrite
+build/release/tools/scene-view "$out/random-1" --png "$out/random-1.png"
+echo "demo: pictures in $out/put-that-there.png and $out/random-1.png"

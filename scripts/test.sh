@@ -14,6 +14,6 @@ cmake --build --preset fuzz -j "$jobs"
 bash tests/fuzz/run.sh build/fuzz
 
 echo "== release build and tests"
-cmake --preset release >/dev/null
+cmake --preset release -DHMI_BUILD_TESTS=ON -DHMI_BUILD_BENCH=ON >/dev/null
 cmake --build --preset release -j "$jobs" --target all hmi_tests
 ctest --preset release -j "$jobs"

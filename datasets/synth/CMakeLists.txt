@@ -15,7 +15,7 @@ target_include_directories(synth PUBLIC
 target_link_libraries(synth PUBLIC stereo::stereo PRIVATE opencv_imgproc)
 hmi_project_target(synth)
 
-install(TARGETS synth EXPORT StripeHMITargets
+install(TARGETS synth EXPORT StripeHMI-synth
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/synth DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -226,7 +226,11 @@ SceneSpec MakeRandomScene(std::uint64_t seed, const RandomSceneOptions& options)
     }
     for (int frame = 0; frame < options.frames_per_target; ++frame) {
       LaserTarget laser;
-      laser.t = 0.4 + target * options.target_interval + frame * options.frame_interval;
+      // Frame times to the microsecond, so that files show 0.6, not 0.6000000000000001.
+      laser.t =
+          std::round((0.4 + target * options.target_interval + frame * options.frame_interval) *
+                     1e6) /
+          1e6;
       // Head tremor: the spot wanders by a millimetre or two during a dwell.
       laser.aim = aim + Eigen::Vector3d(draw.Normal(0.0015), draw.Normal(0.0015), 0.0);
       spec.laser.push_back(laser);
@@ -243,7 +247,8 @@ std::optional<SceneSpec> MakePresetScene(const std::string& name, std::uint64_t 
   spec.seed = seed;
   auto dwell = [&spec](double t0, const Eigen::Vector3d& aim) {
     spec.laser.push_back({t0, aim});
-    spec.laser.push_back({t0 + 0.2, aim + Eigen::Vector3d(0.0012, -0.0008, 0.0)});
+    spec.laser.push_back(
+        {std::round((t0 + 0.2) * 1e6) / 1e6, aim + Eigen::Vector3d(0.0012, -0.0008, 0.0)});
   };
   if (name == "put-that-there") {
     ObjectSpec book{1, ObjectClass::kBook, {0.45, 0.10}, 0.30, {0.17, 0.11, 0.025}, {0.70, 0.0}};
