@@ -3,6 +3,7 @@ add_library(stereo
   src/camera.cpp
   src/file_io.cpp
   src/scene.cpp
+  src/scene_folder.cpp
   src/truth.cpp
 )
 add_library(stereo::stereo ALIAS stereo)

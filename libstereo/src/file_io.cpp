@@ -68,6 +68,9 @@ bool WriteAll(int fd, std::string_view contents) {
 Expected<std::string> ReadTextFile(const fs::path& file) {
   std::error_code error;
   const fs::file_status status = fs::status(file, error);
+  if (error && error != std::errc::no_such_file_or_directory) {
+    return Unexpected(file.string() + ": cannot be read: " + error.message());  // e.g. EACCES
+  }
   if (!fs::exists(status)) return Unexpected(file.string() + ": no such file");
   if (fs::is_directory(status)) return Unexpected(file.string() + ": is a folder, not a file");
   std::ifstream in(file, std::ios::binary);

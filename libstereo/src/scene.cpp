@@ -1,4 +1,5 @@
-// stripe-scene/1: scene.yaml text (yaml-cpp) and the folder of PNG images beside it.
+// stripe-scene/1 scene.yaml text: ParseSceneYaml (yaml-cpp) and SceneYaml (by hand). The folder
+// with its images is scene_folder.cpp.
 #include "stereo/scene.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -8,36 +9,17 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
-#include "stereo/file_io.hpp"
-#include "stereo/truth.hpp"
+#include "scene_images.hpp"
 
 namespace stereo {
 namespace fs = std::filesystem;
 namespace {
 
+using internal::Printable;
+
 using RowMajor34 = Eigen::Matrix<double, 3, 4, Eigen::RowMajor>;
 using RowMajor33 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-
-// A value echoed into a one-line message: control characters escaped, long text cut short.
-std::string Printable(const std::string& text) {
-  constexpr std::size_t kMaxLength = 60;
-  std::string out;
-  for (const char c : text.substr(0, kMaxLength)) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte < 0x20 || byte == 0x7f) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02X", byte);
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return text.size() > kMaxLength ? out + "..." : out;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Reading scene.yaml. A bad value deep in the tree is thrown as BadScene by the helpers and
@@ -310,35 +292,23 @@ std::string CameraYaml(const CameraModel& camera, std::size_t indent) {
   return out + " }";
 }
 
-// Calls visit(key, file name, pixels, standard file name) for every image of the scene, in the
-// order scene.yaml lists them, and stops at the first Error a visit returns.
-template <typename SceneType, typename Visit>
-Expected<void> ForEachImage(SceneType& scene, Visit visit) {
-  const auto pair = [&visit](const std::string& key, auto& images, const std::string& left,
-                             const std::string& right) -> Expected<void> {
-    if (auto done = visit(key + ".left", images.left_file, images.left, left); !done) return done;
-    return visit(key + ".right", images.right_file, images.right, right);
-  };
-  if (auto done = pair("images.stripes", scene.stripes, "stripes_left.png", "stripes_right.png");
-      !done) {
-    return done;
-  }
-  if (scene.ambient) {
-    auto done = pair("images.ambient", *scene.ambient, "ambient_left.png", "ambient_right.png");
-    if (!done) return done;
-  }
-  for (std::size_t i = 0; i < scene.laser.size(); ++i) {
-    const std::string key = "laser[" + std::to_string(i) + "]";
-    const std::string n = std::to_string(i);
-    auto done = pair(key + ".pointer_off", scene.laser[i].pointer_off, "laser_off_l" + n + ".png",
-                     "laser_off_r" + n + ".png");
-    if (done) {
-      done = pair(key + ".pointer_on", scene.laser[i].pointer_on, "laser_on_l" + n + ".png",
-                  "laser_on_r" + n + ".png");
+}  // namespace
+
+namespace internal {
+
+std::string Printable(const std::string& text, std::size_t max_length) {
+  std::string out;
+  for (const char c : text.substr(0, max_length)) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", byte);
+      out += escaped;
+    } else {
+      out += c;
     }
-    if (!done) return done;
   }
-  return {};
+  return text.size() > max_length ? out + "..." : out;
 }
 
 void AssignStandardFileNames(Scene& scene) {
@@ -351,104 +321,11 @@ void AssignStandardFileNames(Scene& scene) {
   (void)ignored;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Images.
-
-std::string SizeText(int width, int height) {
-  return std::to_string(width) + "x" + std::to_string(height);
-}
-
-// The message for an image: "FILE: what is wrong (KEY in scene.yaml)".
-Error ImageError(const fs::path& file, const std::string& what, const std::string& key) {
-  return Unexpected(file.string() + ": " + what + " (" + key + " in scene.yaml)");
-}
-
-Expected<cv::Mat> ReadImage(const fs::path& file, const std::string& key, const Scene& scene,
-                            bool load) {
-  std::error_code error;
-  const fs::file_status status = fs::status(file, error);
-  if (!fs::exists(status)) return ImageError(file, "image file does not exist", key);
-  if (!fs::is_regular_file(status)) return ImageError(file, "is not a regular file", key);
-  if (!load) return cv::Mat();
-
-  cv::Mat image;
-  try {
-    image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    image.release();  // a decoder that throws on a corrupt file: same as one that returns empty
-  }
-  if (image.empty()) {
-    return ImageError(file, "cannot be read as an image (corrupt, truncated or not an image)", key);
-  }
-  if (image.depth() != CV_8U) {
-    const char* depth = image.depth() == CV_16U || image.depth() == CV_16S ? "16-bit" : "not 8-bit";
-    return ImageError(file, std::string("is ") + depth + "; images must be 8-bit", key);
-  }
-  if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
-  if (image.channels() != 1 && image.channels() != 3) {
-    return ImageError(
-        file,
-        "has " + std::to_string(image.channels()) + " channels; images must be grey or colour",
-        key);
-  }
-  if (image.cols != scene.width || image.rows != scene.height) {
-    return ImageError(file,
-                      "is " + SizeText(image.cols, image.rows) + " pixels but image_size is " +
-                          SizeText(scene.width, scene.height),
-                      key);
-  }
-  return image;
-}
-
-// Everything WriteScene can refuse before touching the disk: each image present, 8-bit grey or
-// colour, image_size, and its file used once (and not scene.yaml or truth.json).
-Expected<void> CheckImagesToWrite(const fs::path& folder, const Scene& scene) {
-  std::map<std::string, std::string> users = {{"scene.yaml", "scene.yaml"},
-                                              {"truth.json", "truth.json"}};
-  return ForEachImage(
-      scene,
-      [&](const std::string& key, const std::string& name, const cv::Mat& image,
-          const std::string&) -> Expected<void> {
-        const fs::path file = folder / name;
-        if (image.empty())
-          return ImageError(file, "has no pixels: an empty image cannot be written", key);
-        if (image.type() != CV_8UC1 && image.type() != CV_8UC3) {
-          return ImageError(file, "must be 8-bit grey or colour (CV_8UC1 or CV_8UC3)", key);
-        }
-        if (image.cols != scene.width || image.rows != scene.height) {
-          return ImageError(file,
-                            "is " + SizeText(image.cols, image.rows) +
-                                " pixels but image_size is " + SizeText(scene.width, scene.height),
-                            key);
-        }
-        const auto [it, fresh] = users.emplace(fs::path(name).lexically_normal().string(), key);
-        if (!fresh) return ImageError(file, "is also the file of " + it->second, key);
-        return {};
-      });
-}
-
-Expected<void> WriteImage(const fs::path& file, const cv::Mat& image) {
-  std::vector<unsigned char> png;
-  bool encoded = false;
-  try {
-    encoded = cv::imencode(".png", image, png);
-  } catch (const cv::Exception& e) {
-    return Unexpected(file.string() + ": cannot be encoded as PNG: " + e.what());
-  }
-  if (!encoded) return Unexpected(file.string() + ": cannot be encoded as PNG");
-  std::error_code error;
-  fs::create_directories(file.parent_path(), error);  // names may have subfolders
-  if (error)
-    return Unexpected(file.parent_path().string() + ": cannot be created: " + error.message());
-  return WriteFileAtomically(
-      file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-}
-
-}  // namespace
+}  // namespace internal
 
 std::string SceneYaml(const Scene& input) {
   Scene scene = input;  // cv::Mat copies share pixels; only the names change
-  AssignStandardFileNames(scene);
+  internal::AssignStandardFileNames(scene);
   std::string out = std::string("format: ") + kSceneFormat + "\n";
   out +=
       "image_size: [" + std::to_string(scene.width) + ", " + std::to_string(scene.height) + "]\n";
@@ -487,70 +364,6 @@ Expected<Scene> ParseSceneYaml(const std::string& text, const std::string& sourc
   } catch (const YAML::Exception& e) {  // a lookup yaml-cpp refused: still bad input, not a bug
     return Unexpected(source + ": malformed scene: " + Printable(e.msg));
   }
-}
-
-Expected<Scene> ReadScene(const fs::path& folder, const ReadSceneOptions& options) {
-  const fs::path yaml_file = folder / "scene.yaml";
-  std::error_code error;
-  if (!fs::is_directory(folder, error)) {
-    return Unexpected(folder.string() + ": no such scene folder");
-  }
-  if (!fs::exists(yaml_file, error)) {
-    return Unexpected(yaml_file.string() + ": no such file (a scene folder holds scene.yaml)");
-  }
-  Expected<std::string> text = ReadTextFile(yaml_file);
-  if (!text) return text.error();
-  Expected<Scene> scene = ParseSceneYaml(*text, yaml_file.string());
-  if (!scene) return scene;
-  auto loaded = ForEachImage(*scene,
-                             [&](const std::string& key, const std::string& name, cv::Mat& pixels,
-                                 const std::string&) -> Expected<void> {
-                               Expected<cv::Mat> image =
-                                   ReadImage(folder / name, key, *scene, options.load_images);
-                               if (!image) return image.error();
-                               pixels = std::move(*image);
-                               return {};
-                             });
-  if (!loaded) return loaded.error();
-  return scene;
-}
-
-Expected<void> WriteScene(const fs::path& folder, const Scene& input, const SceneTruth* truth,
-                          const WriteSceneOptions& options) {
-  Scene scene = input;
-  AssignStandardFileNames(scene);
-  const std::string yaml = SceneYaml(scene);
-  // The writer refuses whatever the reader would refuse, by reading its own text back.
-  if (auto readable = ParseSceneYaml(yaml, (folder / "scene.yaml").string()); !readable) {
-    return readable.error();
-  }
-  if (auto images = CheckImagesToWrite(folder, scene); !images) return images;
-  if (truth != nullptr) {
-    if (auto valid = ValidateTruth(*truth, (folder / "truth.json").string()); !valid) return valid;
-  }
-  // Commit refuses a non-empty destination atomically; checking here as well saves encoding
-  // every image only to be refused at the end.
-  std::error_code error;
-  if (!options.overwrite && fs::exists(folder, error) &&
-      !(fs::is_directory(folder, error) && fs::is_empty(folder, error))) {
-    return Unexpected(
-        folder.string() +
-        ": already exists and is not empty; refusing to replace it (not overwriting)");
-  }
-
-  StagingFolder staging(folder);
-  if (!staging.ok()) return Unexpected(staging.error());
-  if (auto written = WriteFileAtomically(staging.path() / "scene.yaml", yaml); !written) {
-    return written;
-  }
-  auto images = ForEachImage(
-      scene, [&](const std::string&, const std::string& name, const cv::Mat& image,
-                 const std::string&) { return WriteImage(staging.path() / name, image); });
-  if (!images) return images;
-  if (truth != nullptr) {
-    if (auto written = WriteTruth(staging.path() / "truth.json", *truth); !written) return written;
-  }
-  return staging.Commit(options.overwrite);
 }
 
 }  // namespace stereo
