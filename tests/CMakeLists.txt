@@ -19,3 +19,5 @@ endfunction()
 
 hmi_add_test(test_scene_format SOURCES test_scene_format.cpp
   LIBS stereo::stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
+hmi_add_test(test_camera SOURCES test_camera.cpp LIBS stereo::stereo)
+hmi_add_test(test_file_io SOURCES test_file_io.cpp LIBS stereo::stereo)
