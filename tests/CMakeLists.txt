@@ -19,5 +19,20 @@ endfunction()
 
 hmi_add_test(test_scene_format SOURCES test_scene_format.cpp
   LIBS stereo::stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
+
+hmi_add_test(test_synth SOURCES test_synth.cpp
+  LIBS synth::synth stereo::stereo opencv_calib3d opencv_imgproc)
 hmi_add_test(test_camera SOURCES test_camera.cpp LIBS stereo::stereo)
 hmi_add_test(test_file_io SOURCES test_file_io.cpp LIBS stereo::stereo)
+
+# End-to-end runs of the tools.
+hmi_add_test(test_tools SOURCES test_tools.cpp LIBS stereo::stereo opencv_imgcodecs)
+target_compile_definitions(test_tools PRIVATE
+  STRIPE_SYNTH="$<TARGET_FILE:stripe-synth>" SCENE_VIEW="$<TARGET_FILE:scene-view>")
+add_dependencies(test_tools stripe-synth scene-view)
+
+# The installed libraries work from another project through find_package(StripeHMI).
+add_test(NAME Install.FindPackageFromAnotherProject
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer-scratch)
+set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 600)
