@@ -13,7 +13,7 @@ target_include_directories(stereo PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(stereo
   PUBLIC Eigen3::Eigen opencv_core
-  PRIVATE opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 hmi_project_target(stereo)
 
 install(TARGETS stereo EXPORT StripeHMI-stereo

@@ -494,7 +494,16 @@ TEST(SceneReader, RefusesMissingCorruptWrongSizeAnd16BitImages) {
       {"stripes_right.png", "images.stripes.right", [](const fs::path& f) { fs::remove(f); },
        "image file does not exist"},
       {"laser_on_l1.png", "laser[1].pointer_on.left",
-       [](const fs::path& f) { std::ofstream(f) << "not a png"; }, "cannot be read as an image"},
+       [](const fs::path& f) { std::ofstream(f) << "not a png"; }, "is not a PNG file"},
+      {"laser_on_r1.png", "laser[1].pointer_on.right",
+       [](const fs::path& f) { fs::resize_file(f, fs::file_size(f) / 2); }, "is a truncated PNG"},
+      {"stripes_right.png", "images.stripes.right",
+       [](const fs::path& f) {
+         std::fstream png(f, std::ios::in | std::ios::out | std::ios::binary);
+         png.seekp(40);  // inside IHDR or the first data chunk: its CRC no longer matches
+         png.put('\x5a');
+       },
+       "is a corrupt PNG (CRC mismatch"},
       {"ambient/left.png", "images.ambient.left",
        [](const fs::path& f) { cv::imwrite(f.string(), cv::Mat(24, 32, CV_8UC3, cv::Scalar(1))); },
        "is 32x24 pixels but image_size is 64x48"},
