@@ -17,8 +17,10 @@ function(hmi_add_test name)
   add_dependencies(hmi_tests ${name})
 endfunction()
 
-hmi_add_test(test_scene_format SOURCES test_scene_format.cpp
-  LIBS stereo::stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
+foreach(suite test_scene_yaml test_scene_folder test_truth)
+  hmi_add_test(${suite} SOURCES ${suite}.cpp
+    LIBS stereo::stereo opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+endforeach()
 
 hmi_add_test(test_synth SOURCES test_synth.cpp
   LIBS synth::synth stereo::stereo opencv_calib3d opencv_imgproc)

@@ -14,7 +14,7 @@ for fuzzer in fuzz_scene_reader; do
   mkdir -p "$corpus"
   echo "fuzz: $fuzzer for ${seconds} s"
   log="$build/$fuzzer.log"
-  if ! (cd "$build" && "$binary" -dict="$here/scene.dict" -max_total_time="$seconds" -timeout=10 \
+  if ! (cd "$build" && UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 "$binary" -dict="$here/scene.dict" -max_total_time="$seconds" -timeout=10 \
           -rss_limit_mb=2048 -print_final_stats=1 "$corpus" "$here/corpus" >"$log" 2>&1); then
     tail -n 60 "$log"
     echo "fuzz: $fuzzer FAILED (log: $log; the input that failed is in $build)" >&2
