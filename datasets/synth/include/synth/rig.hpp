@@ -54,7 +54,7 @@ struct RigOptions {
 struct ProjectorOptions {
   int stripes = 40;
   double half_fov = 0.44;  // horizontal half-angle the stripes cover, radians
-  double tilt = 0.026;     // tilt of each stripe plane, alternating in sign, radians
+  double tilt = 0.015;     // tilt of each stripe plane, alternating in sign, radians
   double sigma = 0.0015;   // angular standard deviation of a stripe's profile, radians
 };
 
