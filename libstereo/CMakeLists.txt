@@ -4,6 +4,7 @@ hmi_library(stereo
   src/file_io.cpp
   src/scene.cpp
   src/scene_folder.cpp
+  src/stripes.cpp
   src/truth.cpp
 )
 target_link_libraries(stereo

@@ -36,5 +36,7 @@ add_dependencies(test_tools stripe-synth scene-view)
 # The installed libraries work from another project through find_package(StripeHMI).
 add_test(NAME Install.FindPackageFromAnotherProject
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/consumer-scratch)
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer-scratch
+          "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 600)
+hmi_add_test(test_stripes SOURCES test_stripes.cpp LIBS stereo::stereo synth::synth)
