@@ -11,3 +11,4 @@ function(hmi_add_bench name)
 endfunction()
 
 hmi_add_bench(bench_synth synth::synth stereo::stereo)
+hmi_add_bench(bench_stripes stereo::stereo synth::synth opencv_calib3d)

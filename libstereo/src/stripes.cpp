@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace stereo {
@@ -21,14 +23,20 @@ const std::array<float, 256>& LogTable() {
   return table;
 }
 
-// d = max(stripes - ambient, 0) for one row.
+// d = max(stripes - ambient, 0) for one row (OpenCV's 8-bit vector subtraction saturates).
 void DifferenceRow(const std::uint8_t* stripes, const std::uint8_t* ambient, int width,
                    std::uint8_t* d) {
   if (ambient == nullptr) {
     std::copy(stripes, stripes + width, d);
     return;
   }
-  for (int x = 0; x < width; ++x) {
+  int x = 0;
+#if CV_SIMD128
+  for (; x + 16 <= width; x += 16) {
+    cv::v_store(d + x, cv::v_load(stripes + x) - cv::v_load(ambient + x));
+  }
+#endif
+  for (; x < width; ++x) {
     const int v = stripes[x] - ambient[x];
     d[x] = static_cast<std::uint8_t>(v > 0 ? v : 0);
   }
@@ -57,53 +65,79 @@ double NoiseSigma(const cv::Mat1b& stripes, const cv::Mat1b& ambient) {
   return 0.0;
 }
 
+// The sub-pixel centre of the peak at x0 (see the header for the model); `end` is set to the last
+// pixel of the peak's plateau or saturated run.
+float PeakCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end) {
+  const auto& ln = LogTable();
+  end = x0;
+  if (raw[x0] == 255) {  // saturated: the middle of the run of 255 in the stripe image
+    while (end + 1 < width && raw[end + 1] == 255) ++end;
+    return 0.5f * static_cast<float>(x0 + end);
+  }
+  while (end + 2 < width && d[end + 1] == d[x0]) ++end;  // a plateau: fit around its middle
+  const float a = ln[d[x0 - 1]], b = ln[d[x0]], c = ln[d[end + 1]];
+  const float curvature = a - 2.0f * b + c;
+  const float offset =
+      curvature < 0.0f ? std::clamp(0.5f * (a - c) / curvature, -0.5f, 0.5f) : 0.0f;
+  return 0.5f * static_cast<float>(x0 + end) + offset;
+}
+
 struct Peak {
   float x;
   float height;
 };
 
-// Finds the row's prominent local maxima and their sub-pixel centres.
+// Finds the row's prominent local maxima and their sub-pixel centres. A pixel is a candidate
+// when it reaches the threshold, rises above its left neighbour and not below its right one (a
+// plateau counts once, at its left end), and stands the threshold above the lower of x -+ radius:
+// sixteen pixels at a time, the candidates read off a bit mask.
 void FindPeaks(const std::uint8_t* d, const std::uint8_t* raw, int width, int radius,
-               std::uint8_t threshold, std::vector<std::uint8_t>& mask, std::vector<Peak>& peaks) {
+               std::uint8_t threshold, std::vector<Peak>& peaks) {
   peaks.clear();
-  const int lo = radius, hi = width - radius;
-  if (hi <= lo) return;
-  // Branch-free per pixel, so that it vectorises: rises above its left neighbour, not below its
-  // right one (a plateau counts once, at its left end), and prominent against x +- radius.
-  for (int x = lo; x < hi; ++x) {
-    const std::uint8_t c = d[x];
-    const std::uint8_t base = std::min(d[x - radius], d[x + radius]);
-    const bool prominent = c >= threshold && c - base >= threshold;
-    mask[x] = static_cast<std::uint8_t>(prominent & (c > d[x - 1]) & (c >= d[x + 1]));
-  }
-  const auto& ln = LogTable();
-  for (int x = lo; x < hi; ++x) {
-    if (mask[x] == 0) continue;
-    float centre;
-    if (raw[x] == 255) {
-      // Saturated: the middle of the run of 255 in the stripe image.
-      int end = x;
-      while (end + 1 < width && raw[end + 1] == 255) ++end;
-      centre = 0.5f * static_cast<float>(x + end);
-      x = end;
-    } else {
-      int right = x + 1;
-      while (right + 1 < width && d[right] == d[x]) ++right;  // plateau: fit over its middle
-      const float mid = 0.5f * static_cast<float>(x + right - 1);
-      const float a = ln[d[x - 1]], b = ln[d[x]], c = ln[d[right]];
-      const float curvature = a - 2.0f * b + c;
-      float offset = curvature < 0.0f ? 0.5f * (a - c) / curvature : 0.0f;
-      offset = std::clamp(offset, -0.5f, 0.5f);
-      centre = (right == x + 1 ? static_cast<float>(x) : mid) + offset;
-    }
+  const int lo = std::max(1, radius), hi = width - std::max(1, radius);
+  int last_end = -1;
+  auto take = [&](int x) {
+    if (x <= last_end) return;  // inside the previous peak's plateau or saturated run
+    int end = x;
+    const float centre = PeakCentre(d, raw, width, x, end);
+    last_end = end;
     peaks.push_back({centre, static_cast<float>(d[x])});
+  };
+  int x = lo;
+#if CV_SIMD128
+  const cv::v_uint8x16 t = cv::v_setall_u8(threshold);
+  for (; x + 16 <= hi; x += 16) {
+    const cv::v_uint8x16 c = cv::v_load(d + x);
+    const cv::v_uint8x16 base = cv::v_min(cv::v_load(d + x - radius), cv::v_load(d + x + radius));
+    const cv::v_uint8x16 mask =
+        (c >= t) & ((c - base) >= t) & (c > cv::v_load(d + x - 1)) & (c >= cv::v_load(d + x + 1));
+    for (unsigned bits = static_cast<unsigned>(cv::v_signmask(mask)); bits != 0; bits &= bits - 1) {
+      take(x + std::countr_zero(bits));
+    }
+  }
+#endif
+  for (; x < hi; ++x) {
+    const int c = d[x];
+    const int base = std::min(d[x - radius], d[x + radius]);
+    if (c >= threshold && c - base >= threshold && c > d[x - 1] && c >= d[x + 1]) take(x);
   }
 }
 
+// Rows of segments under construction live in one arena, each row linking back to the one
+// above it, so that a short-lived chain of noise peaks costs no allocation; only segments that
+// are kept are copied out into a StripeSegment.
+struct RowRecord {
+  float x;
+  float peak;
+  int previous;  // record of the row above, -1 at the first row
+};
+
 struct Active {
-  int segment;  // index into the segments under construction
+  int last_record;
   float last_x;
   int last_y;
+  int length;
+  float max_peak;
 };
 
 }  // namespace
@@ -155,46 +189,54 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
       std::clamp(options.noise_k * result.noise_sigma_dn, options.min_threshold_dn, 255.0);
   const auto threshold = static_cast<std::uint8_t>(std::ceil(result.threshold_dn));
 
-  std::vector<std::uint8_t> d(width), mask(width, 0);
+  std::vector<std::uint8_t> d(width);
   std::vector<Peak> peaks;
   peaks.reserve(width / 2);
-  std::vector<StripeSegment> building;
-  std::vector<Active> active, next;
-  std::vector<int> claimed;  // for each peak of the row: the active segment it continues
-  std::vector<StripeSegment> done;
+  std::vector<RowRecord> records;
+  records.reserve(static_cast<std::size_t>(width) * height / 16);
+  std::vector<Active> active, next, survivors;
+  std::vector<int> claimed;          // for each peak of the row: the active segment it continues
   std::vector<float> best_distance;  // per active segment: its nearest peak's distance ...
   std::vector<int> best_peak;        // ... and that peak
   std::vector<std::uint8_t> continued;
+  std::vector<StripeSegment> done;
 
   // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
   // but is kept only if one of them reaches strong_factor times it; chains of noise peaks
   // rarely do.
   const float strong = static_cast<float>(options.strong_factor * result.threshold_dn);
-  auto finish = [&](int index) {
-    StripeSegment& s = building[index];
-    if (s.length() >= options.min_length &&
-        *std::max_element(s.peak.begin(), s.peak.end()) >= strong) {
-      done.push_back(std::move(s));
+  auto finish = [&](const Active& act) {
+    if (act.length < options.min_length || act.max_peak < strong) return;
+    StripeSegment segment;
+    segment.y_first = act.last_y - act.length + 1;
+    segment.x.resize(act.length);
+    segment.peak.resize(act.length);
+    int record = act.last_record;
+    for (int i = act.length - 1; i >= 0; --i) {
+      segment.x[i] = records[record].x;
+      segment.peak[i] = records[record].peak;
+      record = records[record].previous;
     }
-    s = StripeSegment{};
+    done.push_back(std::move(segment));
   };
+  auto by_x = [](const Active& l, const Active& r) { return l.last_x < r.last_x; };
 
   for (int y = 0; y < height; ++y) {
     DifferenceRow(stripes[y], ambient.empty() ? nullptr : ambient[y], width, d.data());
-    FindPeaks(d.data(), stripes[y], width, options.prominence_radius, threshold, mask, peaks);
+    FindPeaks(d.data(), stripes[y], width, options.prominence_radius, threshold, peaks);
     result.peaks += static_cast<int>(peaks.size());
 
     // Each peak to the nearest active segment within reach; both lists are sorted by x.
     claimed.assign(peaks.size(), -1);
     best_distance.assign(active.size(), 1e30f);
     best_peak.assign(active.size(), -1);
+    const auto step = static_cast<float>(options.max_step_px);
     std::size_t a = 0;
     for (std::size_t p = 0; p < peaks.size(); ++p) {
-      while (a < active.size() && active[a].last_x < peaks[p].x - options.max_step_px) ++a;
-      float nearest = static_cast<float>(options.max_step_px);
+      while (a < active.size() && active[a].last_x < peaks[p].x - step) ++a;
+      float nearest = step;
       int chosen = -1;
-      for (std::size_t k = a;
-           k < active.size() && active[k].last_x <= peaks[p].x + options.max_step_px; ++k) {
+      for (std::size_t k = a; k < active.size() && active[k].last_x <= peaks[p].x + step; ++k) {
         const float distance = std::abs(active[k].last_x - peaks[p].x);
         if (distance <= nearest) {
           nearest = distance;
@@ -211,45 +253,43 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     next.clear();
     continued.assign(active.size(), 0);
     for (std::size_t p = 0; p < peaks.size(); ++p) {
+      const Peak& peak = peaks[p];
       const int k = claimed[p];
       if (k >= 0 && best_peak[k] == static_cast<int>(p)) {
         // Continue segment k, filling a gap by linear interpolation.
-        Active& act = active[k];
-        StripeSegment& s = building[act.segment];
+        Active act = active[k];
         for (int gap_y = act.last_y + 1; gap_y < y; ++gap_y) {
           const float t =
               static_cast<float>(gap_y - act.last_y) / static_cast<float>(y - act.last_y);
-          s.x.push_back(act.last_x + t * (peaks[p].x - act.last_x));
-          s.peak.push_back(0.0f);
+          records.push_back({act.last_x + t * (peak.x - act.last_x), 0.0f, act.last_record});
+          act.last_record = static_cast<int>(records.size()) - 1;
+          ++act.length;
         }
-        s.x.push_back(peaks[p].x);
-        s.peak.push_back(peaks[p].height);
+        records.push_back({peak.x, peak.height, act.last_record});
         continued[k] = 1;
-        next.push_back({act.segment, peaks[p].x, y});
+        next.push_back({static_cast<int>(records.size()) - 1, peak.x, y, act.length + 1,
+                        std::max(act.max_peak, peak.height)});
       } else {
         // A new segment (a peak that lost its segment to a nearer peak starts one too).
-        StripeSegment s;
-        s.y_first = y;
-        s.x = {peaks[p].x};
-        s.peak = {peaks[p].height};
-        building.push_back(std::move(s));
-        next.push_back({static_cast<int>(building.size()) - 1, peaks[p].x, y});
+        records.push_back({peak.x, peak.height, -1});
+        next.push_back({static_cast<int>(records.size()) - 1, peak.x, y, 1, peak.height});
       }
     }
-    // Segments not continued survive a gap of max_gap_rows, then end.
+    // Segments not continued survive a gap of max_gap_rows, then end. The row's entries and the
+    // survivors are each in x order: one merge keeps the active list sorted.
+    survivors.clear();
     for (std::size_t k = 0; k < active.size(); ++k) {
       if (continued[k]) continue;
       if (y - active[k].last_y <= options.max_gap_rows) {
-        next.push_back(active[k]);
+        survivors.push_back(active[k]);
       } else {
-        finish(active[k].segment);
+        finish(active[k]);
       }
     }
-    std::sort(next.begin(), next.end(),
-              [](const Active& l, const Active& r) { return l.last_x < r.last_x; });
-    active.swap(next);
+    active.resize(next.size() + survivors.size());
+    std::merge(next.begin(), next.end(), survivors.begin(), survivors.end(), active.begin(), by_x);
   }
-  for (const Active& act : active) finish(act.segment);
+  for (const Active& act : active) finish(act);
 
   std::sort(done.begin(), done.end(), [](const StripeSegment& l, const StripeSegment& r) {
     return l.y_first != r.y_first ? l.y_first < r.y_first : l.x.front() < r.x.front();
