@@ -10,7 +10,7 @@ jobs=$(nproc)
 
 echo "== fuzz: scene reader (libFuzzer, ASan + UBSan)"
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j "$jobs"
+cmake --build --preset fuzz -j "$jobs" --target fuzz_scene_reader
 bash tests/fuzz/run.sh build/fuzz
 
 echo "== release build and tests"
