@@ -1,0 +1,98 @@
+// Linear triangulation by the normal equations of the 4x3 system (a 3x3 solve per point, no
+// SVD), with an optional Gauss-Newton refinement of the reprojection error.
+#include "stereo/triangulate.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace stereo {
+namespace {
+
+// Residuals (pixels) of X in both cameras, and their Jacobian (4x3).
+bool Reproject(const Matrix34d& P, const Eigen::Vector2d& pixel, const Eigen::Vector3d& X,
+               Eigen::Ref<Eigen::Vector2d> residual, Eigen::Ref<Eigen::Matrix<double, 2, 3>> J) {
+  const Eigen::Vector3d h = P.leftCols<3>() * X + P.col(3);
+  if (!(h.z() > 0.0)) return false;
+  const double w = h.z();
+  residual = h.head<2>() / w - pixel;
+  // d(h_i / w)/dX = (P_i - (h_i / w) P_3) / w.
+  J.row(0) = (P.block<1, 3>(0, 0) - (h.x() / w) * P.block<1, 3>(2, 0)) / w;
+  J.row(1) = (P.block<1, 3>(1, 0) - (h.y() / w) * P.block<1, 3>(2, 0)) / w;
+  return true;
+}
+
+}  // namespace
+
+Expected<TriangulatedPoint> TriangulatePoint(const Matrix34d& P_left,
+                                             const Eigen::Vector2d& pixel_left,
+                                             const Matrix34d& P_right,
+                                             const Eigen::Vector2d& pixel_right, bool refine) {
+  Eigen::Matrix<double, 4, 4> a;
+  a.row(0) = pixel_left.x() * P_left.row(2) - P_left.row(0);
+  a.row(1) = pixel_left.y() * P_left.row(2) - P_left.row(1);
+  a.row(2) = pixel_right.x() * P_right.row(2) - P_right.row(0);
+  a.row(3) = pixel_right.y() * P_right.row(2) - P_right.row(1);
+  // Each row scaled to unit norm over X so that no camera dominates the least squares.
+  for (int i = 0; i < 4; ++i) {
+    const double n = a.row(i).head<3>().norm();
+    if (n > 0.0) a.row(i) /= n;
+  }
+  const Eigen::Matrix3d normal = a.leftCols<3>().transpose() * a.leftCols<3>();
+  const Eigen::Vector3d rhs = -a.leftCols<3>().transpose() * a.col(3);
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) {
+    return Unexpected("degenerate triangulation: the two rays are parallel");
+  }
+  Eigen::Vector3d X = ldlt.solve(rhs);
+  Eigen::Matrix<double, 4, 1> residual;
+  Eigen::Matrix<double, 4, 3> J;
+  auto evaluate = [&](const Eigen::Vector3d& point) {
+    return Reproject(P_left, pixel_left, point, residual.head<2>(), J.topRows<2>()) &&
+           Reproject(P_right, pixel_right, point, residual.tail<2>(), J.bottomRows<2>());
+  };
+  if (!X.allFinite() || !evaluate(X)) {
+    return Unexpected("degenerate triangulation: the point lies behind a camera");
+  }
+  if (refine) {
+    for (int iteration = 0; iteration < 3; ++iteration) {
+      const Eigen::Vector3d step = (J.transpose() * J).ldlt().solve(-J.transpose() * residual);
+      if (!step.allFinite()) break;
+      X += step;
+      if (!evaluate(X)) return Unexpected("degenerate triangulation: refinement diverged");
+      if (step.norm() < 1e-12) break;
+    }
+  }
+  return TriangulatedPoint{X, std::sqrt(residual.squaredNorm() / 2.0)};
+}
+
+std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left,
+                                             std::span<const StripeSegment> right,
+                                             std::span<const SegmentPairIndex> pairs,
+                                             const Matrix34d& P_left, const Matrix34d& P_right,
+                                             bool refine) {
+  std::vector<StripePolyline> polylines;
+  polylines.reserve(pairs.size());
+  for (const SegmentPairIndex& pair : pairs) {
+    const StripeSegment& l = left[pair.left];
+    const StripeSegment& r = right[pair.right];
+    const int y0 = std::max(l.y_first, r.y_first), y1 = std::min(l.y_last(), r.y_last());
+    if (y1 < y0) continue;
+    StripePolyline polyline;
+    polyline.left = pair.left;
+    polyline.right = pair.right;
+    polyline.y_first = y0;
+    double squared = 0.0;
+    for (int y = y0; y <= y1; ++y) {
+      const auto point = TriangulatePoint(P_left, {l.x_at(y), y}, P_right, {r.x_at(y), y}, refine);
+      if (!point) break;  // a row behind a camera ends the polyline: later rows are no better
+      polyline.points.push_back(point->point_in_world);
+      squared += point->reprojection_error_px * point->reprojection_error_px;
+    }
+    if (polyline.points.empty()) continue;
+    polyline.rms_reprojection_px = std::sqrt(squared / polyline.points.size());
+    polylines.push_back(std::move(polyline));
+  }
+  return polylines;
+}
+
+}  // namespace stereo
