@@ -87,7 +87,7 @@ double Median(std::vector<double> v) {
 
 TEST(StripeExtraction, FindsTheRenderedStripesWithSubPixelCentres) {
   // At the renderer's default noise and blur, over scenes of seeds 600..609: >= 97 % of truth
-  // stripe rows found within 1 px, >= 98 % of extracted rows true, median error <= 0.12 px, and
+  // stripe rows found within 1 px, >= 98 % of extracted rows true, median error <= 0.08 px, and
   // at most 2 % of segments run across two objects.
   RowScore score;
   synth::RenderOptions options;
@@ -110,7 +110,7 @@ TEST(StripeExtraction, FindsTheRenderedStripesWithSubPixelCentres) {
               recall, precision, median, score.impure, score.segments);
   EXPECT_GE(recall, 0.97);
   EXPECT_GE(precision, 0.98);
-  EXPECT_LE(median, 0.12);
+  EXPECT_LE(median, 0.08);
   EXPECT_LE(score.impure, score.segments / 50);
 }
 

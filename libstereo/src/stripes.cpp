@@ -152,6 +152,7 @@ Expected<void> StripeExtractionOptions::Validate() const {
     return Unexpected("max_step_px must be in (0, 16]");
   if (max_gap_rows < 0 || max_gap_rows > 16) return Unexpected("max_gap_rows must be in [0, 16]");
   if (min_length < 1) return Unexpected("min_length must be at least 1 row");
+  if (smooth_rows < 0 || smooth_rows > 16) return Unexpected("smooth_rows must be in [0, 16]");
   if (!(strong_factor >= 1.0 && strong_factor <= 10.0))
     return Unexpected("strong_factor must be in [1, 10]");
   return {};
@@ -200,6 +201,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   std::vector<int> best_peak;        // ... and that peak
   std::vector<std::uint8_t> continued;
   std::vector<StripeSegment> done;
+  std::vector<float> smoothed;
 
   // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
   // but is kept only if one of them reaches strong_factor times it; chains of noise peaks
@@ -216,6 +218,20 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
       segment.x[i] = records[record].x;
       segment.peak[i] = records[record].peak;
       record = records[record].previous;
+    }
+    // Stripes are smooth curves: a moving average over 2 * smooth_rows + 1 rows (shrinking at
+    // the ends) cuts the per-row noise of the centres by about its square root.
+    if (options.smooth_rows > 0 && act.length > 2) {
+      std::vector<float>& x = segment.x;
+      smoothed.assign(x.begin(), x.end());
+      const int n = act.length;
+      for (int i = 0; i < n; ++i) {
+        const int half = std::min({options.smooth_rows, i, n - 1 - i});
+        float sum = 0.0f;
+        for (int j = i - half; j <= i + half; ++j) sum += x[j];
+        smoothed[i] = sum / static_cast<float>(2 * half + 1);
+      }
+      x.swap(smoothed);
     }
     done.push_back(std::move(segment));
   };

@@ -20,7 +20,8 @@
 // nearer and the other ends. Segments shorter than `min_length` rows are dropped: a stripe across
 // a thin object is still several rows long, while noise peaks rarely line up for long; and, as
 // in Canny's hysteresis, a segment is kept only if some row's peak reaches `strong_factor` times
-// the threshold.
+// the threshold. Finally each segment's x is averaged over 2 * smooth_rows + 1 rows (fewer at
+// its ends): the stripe is a smooth curve, the centres' noise is not.
 #pragma once
 
 #include <opencv2/core/mat.hpp>
@@ -39,7 +40,9 @@ struct StripeExtractionOptions {
   double max_step_px = 1.5;       // largest x change from one row to the next within a segment
   int max_gap_rows = 1;           // rows a segment may miss and still continue
   double strong_factor = 1.6;     // a kept segment has a peak of at least this x threshold
-  int min_length = 5;             // rows: shorter segments are dropped
+  int min_length = 5;
+  int smooth_rows = 2;  // x averaged over 2 * smooth_rows + 1 rows (0: raw centres)             //
+                        // rows: shorter segments are dropped
 
   Expected<void> Validate() const;
 };
