@@ -2,6 +2,12 @@
 hmi_library(stereo
   src/camera.cpp
   src/file_io.cpp
+  src/match.cpp
+  src/match_assignment.cpp
+  src/match_candidates.cpp
+  src/match_geometry.cpp
+  src/match_ordered.cpp
+  src/match_paper.cpp
   src/scene.cpp
   src/scene_folder.cpp
   src/stripes.cpp

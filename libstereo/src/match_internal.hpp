@@ -1,0 +1,53 @@
+// Private parts of the segment matcher (stereo/match.hpp) shared by its source files: the
+// per-segment summary every stage reads, and the stages that need more than a candidate list.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "stereo/expected.hpp"
+#include "stereo/match.hpp"
+#include "stereo/stripe_segment.hpp"
+
+namespace stereo::match_internal {
+
+// What the constraints and penalties read of one segment, computed once.
+struct SegmentSummary {
+  const float* x = nullptr;  // x of rows y_first .. y_last (the segment's own storage)
+  int y_first = 0;
+  int y_last = 0;
+  int rows = 0;
+  float x_min = 0.0f;  // least and greatest x over the rows
+  float x_max = 0.0f;
+  double x_position = 0.0;  // (x(y_first) + x(y_last)) / 2, the midpoint of the end points
+  double y_position = 0.0;  // (y_first + y_last) / 2
+  float XAt(int y) const { return x[y - y_first]; }
+};
+
+// Summaries of one image's segments; an Error names the first segment with no rows or a
+// non-finite x ("left[3]: ..."). `side` is "left" or "right".
+Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> segments,
+                                                const char* side);
+
+// The candidates of two summarised sets (options already validated).
+CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const SegmentSummary> right,
+                        const MatchOptions& options);
+
+// The ordering-constrained matcher: for every epipolar band (a run of rows over which the set
+// of candidates whose segments both cover it does not change), the chain of candidates in
+// left-to-right order in both images of greatest total gain no_match_gate - P; each pair earns
+// the band's rows as votes, and the pairs are taken greedily by votes (then penalty) into an at
+// most one-to-one set. `bands` receives the number of bands.
+std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
+                                      std::span<const SegmentSummary> right,
+                                      std::span<const SegmentPair> candidates, double no_match_gate,
+                                      int* bands);
+
+// OptimalAssignment, also giving the number of connected components it solved.
+std::vector<SegmentPair> AssignByComponents(std::span<const SegmentPair> candidates,
+                                            double no_match_gate, int* components);
+
+// `pairs` sorted by left index, then right index.
+std::vector<SegmentPair> SortedByLeft(std::vector<SegmentPair> pairs);
+
+}  // namespace stereo::match_internal
