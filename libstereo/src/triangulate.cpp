@@ -39,11 +39,13 @@ Expected<TriangulatedPoint> TriangulatePoint(const Matrix34d& P_left,
   }
   const Eigen::Matrix3d normal = a.leftCols<3>().transpose() * a.leftCols<3>();
   const Eigen::Vector3d rhs = -a.leftCols<3>().transpose() * a.col(3);
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
-  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) {
-    return Unexpected("degenerate triangulation: the two rays are parallel");
-  }
-  Eigen::Vector3d X = ldlt.solve(rhs);
+  // The rows are unit vectors, so the normal matrix's trace is 4 and a determinant near zero
+  // means parallel rays; a fixed-size 3x3 inverse is a closed form (cofactors), no iteration.
+  Eigen::Matrix3d inverse;
+  bool invertible = false;
+  normal.computeInverseWithCheck(inverse, invertible, 1e-12);
+  if (!invertible) return Unexpected("degenerate triangulation: the two rays are parallel");
+  Eigen::Vector3d X = inverse * rhs;
   Eigen::Matrix<double, 4, 1> residual;
   Eigen::Matrix<double, 4, 3> J;
   auto evaluate = [&](const Eigen::Vector3d& point) {
