@@ -1,4 +1,5 @@
-// Stripe extraction speed on a rendered 640x486 stereo pair, on one core, against the floors and
+// Stripe extraction and the perception frame on a rendered 640x486 stereo pair, on one core,
+// against the floors and
 // baselines measured in the same binary: merely reading both image pairs, a plain scalar scan for
 // row maxima, and OpenCV's block matchers (StereoBM: 64 disparities, block 15; StereoSGBM: 64
 // disparities, block 5) on the same pair. Images are rendered outside the timed loops.
@@ -7,7 +8,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include "stereo/match.hpp"
 #include "stereo/stripes.hpp"
+#include "stereo/triangulate.hpp"
 #include "synth/render.hpp"
 #include "synth/scene_spec.hpp"
 
@@ -75,6 +78,37 @@ void BM_ExtractStripesBothImages(benchmark::State& state) {
   SetPixels(state);
 }
 BENCHMARK(BM_ExtractStripesBothImages)->Unit(benchmark::kMicrosecond);
+
+// The whole perception frame so far: extraction of both images, matching (ordered matcher, row
+// overlap, working-volume disparity window), triangulation of every matched row.
+void BM_PerceptionFrame(benchmark::State& state) {
+  const stereo::Scene& s = Pair();
+  stereo::MatchOptions options;
+  options.epipolar = stereo::EpipolarRule::kRowOverlap;
+  options.disparity = *stereo::WorkingVolumeDisparity(s.left.P, s.right.P, s.table_z, 0.35, 2.0);
+  const auto matcher = static_cast<stereo::Matcher>(state.range(0));
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const auto left = stereo::ExtractStripes(s.stripes.left, s.ambient->left);
+    const auto right = stereo::ExtractStripes(s.stripes.right, s.ambient->right);
+    const auto matched = stereo::MatchSegments(left->segments, right->segments, options, matcher);
+    std::vector<stereo::SegmentPairIndex> pairs;
+    for (const auto& p : matched->pairs) pairs.push_back({p.left, p.right});
+    const auto polylines =
+        stereo::TriangulatePairs(left->segments, right->segments, pairs, s.left.P, s.right.P);
+    points = 0;
+    for (const auto& p : polylines) points += p.points.size();
+    benchmark::DoNotOptimize(points);
+  }
+  state.SetLabel(stereo::MatcherName(matcher));
+  state.counters["points"] = static_cast<double>(points);
+  SetPixels(state);
+}
+BENCHMARK(BM_PerceptionFrame)
+    ->Arg(static_cast<int>(stereo::Matcher::kPaper))
+    ->Arg(static_cast<int>(stereo::Matcher::kAssignment))
+    ->Arg(static_cast<int>(stereo::Matcher::kOrdered))
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_OpenCvStereoBM(benchmark::State& state) {
   cv::setNumThreads(1);

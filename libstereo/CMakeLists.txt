@@ -8,9 +8,11 @@ hmi_library(stereo
   src/match_geometry.cpp
   src/match_ordered.cpp
   src/match_paper.cpp
+  src/match_score.cpp
   src/scene.cpp
   src/scene_folder.cpp
   src/stripes.cpp
+  src/triangulate.cpp
   src/truth.cpp
 )
 target_link_libraries(stereo

@@ -40,4 +40,6 @@ add_test(NAME Install.FindPackageFromAnotherProject
           "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 600)
 hmi_add_test(test_stripes SOURCES test_stripes.cpp LIBS stereo::stereo synth::synth)
+hmi_add_test(test_triangulate SOURCES test_triangulate.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_match SOURCES test_match.cpp LIBS stereo::stereo synth::synth)
+hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)

@@ -1,0 +1,221 @@
+// stripe-match: the perception pipeline on one scene: stripe extraction in both images, the
+// segment matcher, triangulation of the matched pairs.
+//
+//   stripe-match datasets/samples/put-that-there --json /tmp/ptt.json --overlay /tmp/ptt.png
+//   stripe-match SCENE --matcher assignment --weights 0.2,0.5,0.3 --ply /tmp/points.ply
+//
+// With a truth.json beside the scene it also prints the pair precision and recall.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "common/tool.hpp"
+#include "stereo/file_io.hpp"
+#include "stereo/match.hpp"
+#include "stereo/match_score.hpp"
+#include "stereo/scene.hpp"
+#include "stereo/stripes.hpp"
+#include "stereo/triangulate.hpp"
+#include "stereo/truth.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kTool = "stripe-match";
+
+double Milliseconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+nlohmann::json SegmentsJson(const std::vector<stereo::StripeSegment>& segments) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& s : segments) {
+    std::vector<double> x;
+    for (const float v : s.x) x.push_back(std::round(v * 1000.0) / 1000.0);
+    out.push_back({{"id", s.id}, {"y_first", s.y_first}, {"x", x}});
+  }
+  return out;
+}
+
+cv::Scalar Colour(int index) {
+  cv::Mat3b hsv(1, 1, cv::Vec3b(static_cast<uchar>((index * 47) % 180), 230, 255)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  return {double(bgr(0, 0)[0]), double(bgr(0, 0)[1]), double(bgr(0, 0)[2])};
+}
+
+// Left and right stripe images side by side; a matched pair in one colour on both sides,
+// unmatched segments grey.
+cv::Mat Overlay(const stereo::Scene& scene, const std::vector<stereo::StripeSegment>& left,
+                const std::vector<stereo::StripeSegment>& right,
+                const std::vector<stereo::SegmentPair>& pairs) {
+  cv::Mat l, r, canvas;
+  cv::cvtColor(scene.stripes.left, l,
+               scene.stripes.left.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2BGRA);
+  cv::cvtColor(scene.stripes.right, r,
+               scene.stripes.right.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2BGRA);
+  if (l.channels() == 4) cv::cvtColor(l, l, cv::COLOR_BGRA2BGR);
+  if (r.channels() == 4) cv::cvtColor(r, r, cv::COLOR_BGRA2BGR);
+  l *= 0.6;
+  r *= 0.6;
+  cv::hconcat(l, r, canvas);
+  std::vector<int> left_colour(left.size(), -1), right_colour(right.size(), -1);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    left_colour[pairs[i].left] = static_cast<int>(i);
+    right_colour[pairs[i].right] = static_cast<int>(i);
+  }
+  auto draw = [&canvas](const stereo::StripeSegment& s, int offset, const cv::Scalar& c) {
+    for (int i = 0; i + 1 < s.length(); ++i) {
+      cv::line(canvas, cv::Point2f(s.x[i] + offset, float(s.y_first + i)),
+               cv::Point2f(s.x[i + 1] + offset, float(s.y_first + i + 1)), c, 1, cv::LINE_AA);
+    }
+  };
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    draw(left[i], 0, left_colour[i] < 0 ? cv::Scalar(110, 110, 110) : Colour(left_colour[i]));
+  }
+  for (std::size_t i = 0; i < right.size(); ++i) {
+    draw(right[i], scene.width,
+         right_colour[i] < 0 ? cv::Scalar(110, 110, 110) : Colour(right_colour[i]));
+  }
+  return canvas;
+}
+
+stereo::Expected<void> WriteBytes(const fs::path& file, const std::vector<uchar>& bytes) {
+  return stereo::WriteFileAtomically(
+      file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Extracts stripe segments in both images, matches them and triangulates the pairs.\n"
+      "  e.g. stripe-match datasets/samples/put-that-there --json /tmp/ptt.json "
+      "--overlay /tmp/ptt.png",
+      kTool};
+  fs::path scene_folder, json_out, ply_out, overlay_out;
+  std::string matcher_name = "paper";
+  std::vector<double> weights;
+  std::string epipolar = "endpoints";
+  app.add_option("scene", scene_folder, "scene folder (stripe-scene/1)")->required();
+  app.add_option("--matcher", matcher_name, "paper | assignment | ordered")->capture_default_str();
+  app.add_option("--weights", weights, "alpha for x position, y position, length: a,b,c")
+      ->delimiter(',')
+      ->expected(3);
+  app.add_option("--epipolar", epipolar, "endpoints (the paper's) | overlap")
+      ->capture_default_str();
+  app.add_option("--json", json_out, "write segments, pairs and counts here");
+  app.add_option("--ply", ply_out, "write the triangulated points here (ASCII PLY)");
+  app.add_option("--overlay", overlay_out, "write a picture of the segments and pairs here");
+  if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
+
+  const auto matcher = stereo::ParseMatcher(matcher_name);
+  if (!matcher) return tools::BadInput(kTool, "--matcher: " + matcher.error().message);
+  stereo::MatchOptions options;
+  if (!weights.empty()) options.alpha = {weights[0], weights[1], weights[2]};
+  if (epipolar == "overlap") {
+    options.epipolar = stereo::EpipolarRule::kRowOverlap;
+  } else if (epipolar != "endpoints") {
+    return tools::BadInput(kTool,
+                           "--epipolar must be endpoints or overlap (got '" + epipolar + "')");
+  }
+  if (auto valid = options.Validate(); !valid) return tools::BadInput(kTool, valid.error().message);
+
+  const auto scene = stereo::ReadScene(scene_folder);
+  if (!scene) return tools::BadInput(kTool, scene.error().message);
+  // The disparity window of the table-top working volume (the table up to 0.35 m above it).
+  const auto window =
+      stereo::WorkingVolumeDisparity(scene->left.P, scene->right.P, scene->table_z, 0.35, 2.0);
+  if (!window) return tools::BadInput(kTool, scene_folder.string() + ": " + window.error().message);
+  options.disparity = *window;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const cv::Mat no_ambient;
+  const auto left = stereo::ExtractStripes(scene->stripes.left,
+                                           scene->ambient ? scene->ambient->left : no_ambient);
+  const auto right = stereo::ExtractStripes(scene->stripes.right,
+                                            scene->ambient ? scene->ambient->right : no_ambient);
+  if (!left)
+    return tools::BadInput(kTool, scene_folder.string() + ": left: " + left.error().message);
+  if (!right) {
+    return tools::BadInput(kTool, scene_folder.string() + ": right: " + right.error().message);
+  }
+  const double extract_ms = Milliseconds(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  const auto matched = stereo::MatchSegments(left->segments, right->segments, options, *matcher);
+  if (!matched) return tools::BadInput(kTool, matched.error().message);
+  const double match_ms = Milliseconds(t1);
+  const auto t2 = std::chrono::steady_clock::now();
+  std::vector<stereo::SegmentPairIndex> indices;
+  for (const auto& p : matched->pairs) indices.push_back({p.left, p.right});
+  const auto polylines = stereo::TriangulatePairs(left->segments, right->segments, indices,
+                                                  scene->left.P, scene->right.P);
+  const double triangulate_ms = Milliseconds(t2);
+  std::size_t points = 0;
+  for (const auto& p : polylines) points += p.points.size();
+
+  std::printf("%s: %zu left and %zu right segments, %zu pairs (%s matcher), %zu 3D points\n",
+              scene_folder.string().c_str(), left->segments.size(), right->segments.size(),
+              matched->pairs.size(), stereo::MatcherName(*matcher), points);
+  std::printf("time: extraction %.2f ms, matching %.3f ms, triangulation %.2f ms\n", extract_ms,
+              match_ms, triangulate_ms);
+  if (!left->empty_reason.empty()) std::printf("left: %s\n", left->empty_reason.c_str());
+  if (!matched->empty_reason.empty()) std::printf("pairs: %s\n", matched->empty_reason.c_str());
+
+  nlohmann::json out = {
+      {"segments",
+       {{"left", SegmentsJson(left->segments)}, {"right", SegmentsJson(right->segments)}}},
+      {"pairs", nlohmann::json::array()},
+      {"matcher", stereo::MatcherName(*matcher)},
+      {"weights", options.alpha},
+      {"points", points},
+      {"timing_ms",
+       {{"extraction", extract_ms}, {"matching", match_ms}, {"triangulation", triangulate_ms}}}};
+  for (const auto& p : matched->pairs) {
+    out["pairs"].push_back({{"left", left->segments[p.left].id},
+                            {"right", right->segments[p.right].id},
+                            {"penalty", p.penalty}});
+  }
+  if (fs::exists(scene_folder / "truth.json")) {
+    const auto truth = stereo::ReadTruth(scene_folder / "truth.json");
+    if (!truth) return tools::BadInput(kTool, truth.error().message);
+    const auto lf = stereo::FollowedTruth(left->segments, truth->segments_left);
+    const auto rf = stereo::FollowedTruth(right->segments, truth->segments_right);
+    std::vector<stereo::PredictedPair> predicted;
+    for (const auto& p : matched->pairs) predicted.push_back({p.left, p.right});
+    const auto score = stereo::ScorePairs(predicted, lf, rf, *truth);
+    std::printf("truth: pair precision %.3f, recall %.3f, F1 %.3f (%d of %d predicted correct)\n",
+                score.precision(), score.recall(), score.f1(), score.correct, score.predicted);
+    out["score"] = {
+        {"precision", score.precision()}, {"recall", score.recall()}, {"f1", score.f1()}};
+  }
+  if (!json_out.empty()) {
+    if (auto w = stereo::WriteFileAtomically(json_out, out.dump(1) + "\n"); !w) {
+      return tools::BadInput(kTool, w.error().message);
+    }
+  }
+  if (!ply_out.empty()) {
+    std::ostringstream ply;
+    ply << "ply\nformat ascii 1.0\ncomment stripe-match " << scene_folder.string()
+        << "\nelement vertex " << points
+        << "\nproperty float x\nproperty float y\nproperty float z\n"
+        << "end_header\n";
+    for (const auto& p : polylines) {
+      for (const auto& v : p.points) ply << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    }
+    if (auto w = stereo::WriteFileAtomically(ply_out, ply.str()); !w) {
+      return tools::BadInput(kTool, w.error().message);
+    }
+  }
+  if (!overlay_out.empty()) {
+    std::vector<uchar> png;
+    cv::imencode(".png", Overlay(*scene, left->segments, right->segments, matched->pairs), png);
+    if (auto w = WriteBytes(overlay_out, png); !w) return tools::BadInput(kTool, w.error().message);
+  }
+  return tools::kExitOk;
+}
