@@ -3,19 +3,23 @@
 #
 #   bash scripts/demo.sh
 #
-# For now the pipeline is the scene format and the renderer: it reads the bundled "put that
-# there" scene with libstereo's reader and draws it with its truth, then renders a new random
-# scene with stripe-synth and draws that.
+# The pipeline so far: it reads the bundled "put that there" scene and draws it with its truth,
+# runs the perception on it (stripe extraction, segment matching, triangulation; scored against
+# the truth), then renders a new random scene with stripe-synth and draws that.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target stripe-synth scene-view
+cmake --build --preset release --target stripe-synth scene-view stripe-match
 out=build/demo
 mkdir -p "$out"
 echo "== the bundled sample scene"
 build/release/tools/scene-view datasets/samples/put-that-there --png "$out/put-that-there.png"
+echo "== perception on it: stripes in both images, segment matching, 3D"
+build/release/tools/stripe-match datasets/samples/put-that-there --matcher ordered --epipolar overlap \
+  --json "$out/put-that-there-match.json" --overlay "$out/put-that-there-match.png" \
+  --ply "$out/put-that-there.ply"
 echo "== a new random scene"
 build/release/tools/stripe-synth --out "$out/random-1" --seed 1 --overwrite
 build/release/tools/scene-view "$out/random-1" --png "$out/random-1.png"
-echo "demo: pictures in $out/put-that-there.png and $out/random-1.png"
+echo "demo: pictures in $out/put-that-there.png, $out/put-that-there-match.png and $out/random-1.png"

@@ -28,10 +28,11 @@ hmi_add_test(test_camera SOURCES test_camera.cpp LIBS stereo::stereo)
 hmi_add_test(test_file_io SOURCES test_file_io.cpp LIBS stereo::stereo)
 
 # End-to-end runs of the tools.
-hmi_add_test(test_tools SOURCES test_tools.cpp LIBS stereo::stereo opencv_imgcodecs)
-target_compile_definitions(test_tools PRIVATE
-  STRIPE_SYNTH="$<TARGET_FILE:stripe-synth>" SCENE_VIEW="$<TARGET_FILE:scene-view>")
-add_dependencies(test_tools stripe-synth scene-view)
+hmi_add_test(test_tools SOURCES test_tools.cpp
+  LIBS stereo::stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_compile_definitions(test_tools PRIVATE STRIPE_SYNTH="$<TARGET_FILE:stripe-synth>"
+  SCENE_VIEW="$<TARGET_FILE:scene-view>" STRIPE_MATCH="$<TARGET_FILE:stripe-match>")
+add_dependencies(test_tools stripe-synth scene-view stripe-match)
 
 # The installed libraries work from another project through find_package(StripeHMI).
 add_test(NAME Install.FindPackageFromAnotherProject

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -46,6 +47,9 @@ ToolRun Synth(const std::string& args, const fs::path& scratch) {
 }
 ToolRun View(const std::string& args, const fs::path& scratch) {
   return RunTool(SCENE_VIEW, args, scratch);
+}
+ToolRun Match(const std::string& args, const fs::path& scratch) {
+  return RunTool(STRIPE_MATCH, args, scratch);
 }
 
 int Lines(const std::string& text) {
@@ -212,6 +216,38 @@ TEST_F(SceneViewTest, BadScenesExitTwoNamingTheFile) {
   EXPECT_TRUE(Contains(run.err, "scene.yaml"));
   EXPECT_TRUE(Contains(run.err, "format"));
   EXPECT_FALSE(fs::exists(png));
+}
+
+TEST_F(SceneViewTest, StripeMatchWritesTheDatasetMdJson) {
+  // stripe-match on a rendered scene: exit 0, JSON with segments.left/right and pairs (left,
+  // right, penalty) naming segment ids, a PLY with a point count, a score against truth.
+  const fs::path json = tmp_ / "match.json", ply = tmp_ / "points.ply";
+  const ToolRun run =
+      Match("'" + scene_.string() + "' --matcher ordered --epipolar overlap --json '" +
+                json.string() + "' --ply '" + ply.string() + "'",
+            tmp_.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(Contains(run.out, "pair precision"));
+  const auto parsed = nlohmann::json::parse(*stereo::ReadTextFile(json));
+  ASSERT_TRUE(parsed["segments"]["left"].is_array());
+  ASSERT_GT(parsed["pairs"].size(), 10u);
+  const auto& pair = parsed["pairs"][0];
+  EXPECT_TRUE(pair.contains("left") && pair.contains("right") && pair.contains("penalty"));
+  EXPECT_TRUE(Contains(*stereo::ReadTextFile(ply), "element vertex"));
+}
+
+TEST_F(SceneViewTest, StripeMatchBadArgumentsExitTwo) {
+  // Unknown matcher, two weights, a missing scene: exit 2, one line, no output file.
+  const fs::path json = tmp_ / "never.json";
+  for (const std::string& args :
+       {"'" + scene_.string() + "' --matcher nope", "'" + scene_.string() + "' --weights 0.5,0.5",
+        "'" + scene_.string() + "' --weights 0.3,nan,0.4", "'" + (tmp_ / "absent").string() + "'",
+        "'" + scene_.string() + "' --epipolar sideways"}) {
+    const ToolRun run = Match(args + " --json '" + json.string() + "'", tmp_.path());
+    EXPECT_EQ(run.code, 2) << args << ": " << run.err;
+    EXPECT_EQ(Lines(run.err), 1) << args << ": " << run.err;
+    EXPECT_FALSE(fs::exists(json)) << args;
+  }
 }
 
 }  // namespace
