@@ -11,6 +11,7 @@ hmi_library(stereo
   src/match_score.cpp
   src/scene.cpp
   src/scene_folder.cpp
+  src/segmentation.cpp
   src/stripes.cpp
   src/triangulate.cpp
   src/truth.cpp

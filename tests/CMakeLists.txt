@@ -44,3 +44,4 @@ hmi_add_test(test_stripes SOURCES test_stripes.cpp LIBS stereo::stereo synth::sy
 hmi_add_test(test_triangulate SOURCES test_triangulate.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_match SOURCES test_match.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)
+hmi_add_test(test_segmentation SOURCES test_segmentation.cpp LIBS stereo::stereo)

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <set>
 
 #include "stereo/match.hpp"
 #include "stereo/match_score.hpp"
+#include "stereo/segmentation.hpp"
 #include "stereo/stripes.hpp"
 #include "stereo/triangulate.hpp"
 #include "synth/render.hpp"
@@ -97,6 +99,80 @@ TEST(Perception, MatchersScoredOnRenderedScenes) {
     }
     EXPECT_LE(rms_mm, 2.0);
   }
+}
+
+// True when the world point (x, y) lies in the object's footprint (grown by `margin`).
+bool InFootprint(const stereo::TruthObject& o, const Eigen::Vector2d& xy, double margin) {
+  const Eigen::Vector2d d = xy - o.center.head<2>();
+  const double c = std::cos(o.yaw), s = std::sin(o.yaw);
+  const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  return std::abs(local.x()) <= o.size.x() / 2 + margin &&
+         std::abs(local.y()) <= o.size.y() / 2 + margin;
+}
+
+TEST(Perception, BlobsAreTheObjects) {
+  // Over 20 scenes (ordered matcher): the share of scenes in which every object is exactly one
+  // blob whose centre lies in its footprint and no blob lies on no object; height errors; yaw
+  // errors of boxes and books (modulo a quarter turn: a rectangle's axes). Floors where it
+  // stands now (>= 60 % of objects one blob, median height error <= 5 mm), far from issue 3's
+  // goal: wrong pairs float above the table as spurious blobs.
+  int whole_scenes = 0, objects = 0, found = 0, spurious = 0;
+  std::vector<double> height_errors, yaw_errors;
+  for (std::uint64_t seed = 700; seed < 720; ++seed) {
+    const auto r = synth::RenderScene(synth::MakeRandomScene(seed), {});
+    const auto left = stereo::ExtractStripes(r.scene.stripes.left, r.scene.ambient->left);
+    const auto right = stereo::ExtractStripes(r.scene.stripes.right, r.scene.ambient->right);
+    stereo::MatchOptions options;
+    options.epipolar = stereo::EpipolarRule::kRowOverlap;
+    options.disparity = *stereo::WorkingVolumeDisparity(r.scene.left.P, r.scene.right.P,
+                                                        r.scene.table_z, 0.35, 2.0);
+    const auto matched =
+        stereo::MatchSegments(left->segments, right->segments, options, stereo::Matcher::kOrdered);
+    std::vector<stereo::SegmentPairIndex> pairs;
+    for (const auto& p : matched->pairs) pairs.push_back({p.left, p.right});
+    const auto polylines = stereo::TriangulatePairs(left->segments, right->segments, pairs,
+                                                    r.scene.left.P, r.scene.right.P);
+    stereo::SegmentationOptions seg;
+    seg.table_z = r.scene.table_z;
+    const auto segmentation = stereo::SegmentObjects(polylines, seg);
+    ASSERT_TRUE(segmentation.has_value());
+    std::vector<int> blobs_on(r.truth.objects.size(), 0);
+    bool whole = true;
+    for (const auto& blob : segmentation->blobs) {
+      int on = -1;
+      for (std::size_t o = 0; o < r.truth.objects.size(); ++o) {
+        if (InFootprint(r.truth.objects[o], blob.centroid.head<2>(), 0.0)) on = static_cast<int>(o);
+      }
+      if (on < 0) {
+        ++spurious;
+        whole = false;
+        continue;
+      }
+      ++blobs_on[on];
+      const auto& o = r.truth.objects[on];
+      height_errors.push_back(std::abs(blob.height - o.size.z()));
+      if (o.class_name == "box" || o.class_name == "book") {
+        double e = std::fmod(std::abs(blob.yaw - o.yaw), std::numbers::pi / 2);
+        yaw_errors.push_back(std::min(e, std::numbers::pi / 2 - e) * 180 / std::numbers::pi);
+      }
+    }
+    for (std::size_t o = 0; o < r.truth.objects.size(); ++o) {
+      ++objects;
+      found += blobs_on[o] == 1 ? 1 : 0;
+      whole = whole && blobs_on[o] == 1;
+    }
+    whole_scenes += whole ? 1 : 0;
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  std::printf(
+      "blobs: %d of 20 scenes whole, %d of %d objects one blob, %d spurious blobs; "
+      "height error median %.1f mm, box yaw error median %.2f deg\n",
+      whole_scenes, found, objects, spurious, 1000 * median(height_errors), median(yaw_errors));
+  EXPECT_GE(found, objects * 6 / 10);
+  EXPECT_LE(median(height_errors), 0.005);
 }
 
 }  // namespace

@@ -233,6 +233,11 @@ TEST_F(SceneViewTest, StripeMatchWritesTheDatasetMdJson) {
   ASSERT_GT(parsed["pairs"].size(), 10u);
   const auto& pair = parsed["pairs"][0];
   EXPECT_TRUE(pair.contains("left") && pair.contains("right") && pair.contains("penalty"));
+  ASSERT_TRUE(parsed["blobs"].is_array());
+  for (const auto& blob : parsed["blobs"]) {
+    EXPECT_TRUE(blob.contains("id") && blob.contains("centroid") && blob.contains("yaw") &&
+                blob.contains("size") && blob.contains("points"));
+  }
   EXPECT_TRUE(Contains(*stereo::ReadTextFile(ply), "element vertex"));
 }
 

@@ -18,6 +18,7 @@
 #include "stereo/match.hpp"
 #include "stereo/match_score.hpp"
 #include "stereo/scene.hpp"
+#include "stereo/segmentation.hpp"
 #include "stereo/stripes.hpp"
 #include "stereo/triangulate.hpp"
 #include "stereo/truth.hpp"
@@ -158,12 +159,26 @@ int main(int argc, char** argv) {
   const double triangulate_ms = Milliseconds(t2);
   std::size_t points = 0;
   for (const auto& p : polylines) points += p.points.size();
+  const auto t3 = std::chrono::steady_clock::now();
+  stereo::SegmentationOptions segmentation_options;
+  segmentation_options.table_z = scene->table_z;
+  const auto segmentation = stereo::SegmentObjects(polylines, segmentation_options);
+  if (!segmentation) return tools::BadInput(kTool, segmentation.error().message);
+  const double segment_ms = Milliseconds(t3);
 
   std::printf("%s: %zu left and %zu right segments, %zu pairs (%s matcher), %zu 3D points\n",
               scene_folder.string().c_str(), left->segments.size(), right->segments.size(),
               matched->pairs.size(), stereo::MatcherName(*matcher), points);
-  std::printf("time: extraction %.2f ms, matching %.3f ms, triangulation %.2f ms\n", extract_ms,
-              match_ms, triangulate_ms);
+  std::printf(
+      "time: extraction %.2f ms, matching %.3f ms, triangulation %.2f ms, "
+      "segmentation %.2f ms\n",
+      extract_ms, match_ms, triangulate_ms, segment_ms);
+  for (const auto& b : segmentation->blobs) {
+    std::printf(
+        "blob %d: %d points, centre (%.3f, %.3f, %.3f), yaw %+.2f, size %.3f x %.3f x %.3f m\n",
+        b.id, b.points, b.centroid.x(), b.centroid.y(), b.centroid.z(), b.yaw, b.size.x(),
+        b.size.y(), b.size.z());
+  }
   if (!left->empty_reason.empty()) std::printf("left: %s\n", left->empty_reason.c_str());
   if (!matched->empty_reason.empty()) std::printf("pairs: %s\n", matched->empty_reason.c_str());
 
@@ -176,6 +191,15 @@ int main(int argc, char** argv) {
       {"points", points},
       {"timing_ms",
        {{"extraction", extract_ms}, {"matching", match_ms}, {"triangulation", triangulate_ms}}}};
+  out["blobs"] = nlohmann::json::array();
+  out["timing_ms"]["segmentation"] = segment_ms;
+  for (const auto& b : segmentation->blobs) {
+    out["blobs"].push_back({{"id", b.id},
+                            {"centroid", {b.centroid.x(), b.centroid.y(), b.centroid.z()}},
+                            {"yaw", b.yaw},
+                            {"size", {b.size.x(), b.size.y(), b.size.z()}},
+                            {"points", b.points}});
+  }
   for (const auto& p : matched->pairs) {
     out["pairs"].push_back({{"left", left->segments[p.left].id},
                             {"right", right->segments[p.right].id},

@@ -1,0 +1,62 @@
+// 3D segmentation: the triangulated stripe points grouped into objects ("blobs") standing on the
+// table, each with its pose and size.
+//
+// Paper, "Post-matching processing and 3D segmentation": the 3D segments are clustered with a
+// Euclidean measure into objects, and the angle of each object to the world X axis is computed.
+// The paper clusters the end points E+- of each 3D segment; here every point above the table is
+// clustered (end points alone lose thin objects whose stripes are a few rows long), with the
+// points of one polyline that are consecutive and close joined from the start. Table points are
+// removed by the known table height. Neighbours are found through a hash grid whose cell is the
+// clustering radius, and joined with union-find: O(n) for the few thousand points of a frame.
+// Per blob: the minimum-area rectangle of its points' footprint on the table (OpenCV's
+// minAreaRect) gives the yaw (its own x axis to world X, in (-pi/2, pi/2]) and the size along
+// its own x and y; the height above the table is the highest point's. World frame, metres,
+// radians (docs/conventions.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "stereo/expected.hpp"
+#include "stereo/triangulate.hpp"
+
+namespace stereo {
+
+struct SegmentationOptions {
+  double table_z = 0.0;          // world Z of the table top, metres
+  double above_table_m = 0.006;  // points lower than this above the table are the table
+  // Two points closer than this are one object. It must exceed the spacing of neighbouring
+  // stripes on a surface (about 2 cm at 1 m for the renderer's projector), or every stripe is
+  // an object of its own.
+  double cluster_radius_m = 0.03;
+  double max_range_m = 3.0;  // points farther from the origin are dropped as outliers
+  int min_points = 40;       // smaller clusters are noise
+
+  Expected<void> Validate() const;
+};
+
+struct Blob {
+  int id = 0;
+  // Centre of the fitted box: the footprint rectangle's centre at half the height.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double yaw = 0.0;                                // own x axis to world X, (-pi/2, pi/2]
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // along own x, own y, and the height
+  double height = 0.0;                             // highest point above the table
+  int points = 0;
+  std::vector<Eigen::Vector2d> footprint_hull;  // convex hull of the footprint (world XY)
+};
+
+struct Segmentation {
+  std::vector<Blob> blobs;  // largest first; ids 0, 1, ...
+  int table_points = 0;
+  int outliers = 0;
+  // For each input point (polylines in order, then their points): its blob id, or -1 (table,
+  // outlier or noise cluster).
+  std::vector<int> labels;
+};
+
+Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
+                                      const SegmentationOptions& options);
+
+}  // namespace stereo
