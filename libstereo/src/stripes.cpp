@@ -195,11 +195,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   peaks.reserve(width / 2);
   std::vector<RowRecord> records;
   records.reserve(static_cast<std::size_t>(width) * height / 16);
-  std::vector<Active> active, next, survivors;
-  std::vector<int> claimed;          // for each peak of the row: the active segment it continues
-  std::vector<float> best_distance;  // per active segment: its nearest peak's distance ...
-  std::vector<int> best_peak;        // ... and that peak
-  std::vector<std::uint8_t> continued;
+  std::vector<Active> active, next;
   std::vector<StripeSegment> done;
   std::vector<float> smoothed;
 
@@ -235,45 +231,41 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     }
     done.push_back(std::move(segment));
   };
-  auto by_x = [](const Active& l, const Active& r) { return l.last_x < r.last_x; };
 
   for (int y = 0; y < height; ++y) {
     DifferenceRow(stripes[y], ambient.empty() ? nullptr : ambient[y], width, d.data());
     FindPeaks(d.data(), stripes[y], width, options.prominence_radius, threshold, peaks);
     result.peaks += static_cast<int>(peaks.size());
 
-    // Each peak to the nearest active segment within reach; both lists are sorted by x.
-    claimed.assign(peaks.size(), -1);
-    best_distance.assign(active.size(), 1e30f);
-    best_peak.assign(active.size(), -1);
-    const auto step = static_cast<float>(options.max_step_px);
-    std::size_t a = 0;
-    for (std::size_t p = 0; p < peaks.size(); ++p) {
-      while (a < active.size() && active[a].last_x < peaks[p].x - step) ++a;
-      float nearest = step;
-      int chosen = -1;
-      for (std::size_t k = a; k < active.size() && active[k].last_x <= peaks[p].x + step; ++k) {
-        const float distance = std::abs(active[k].last_x - peaks[p].x);
-        if (distance <= nearest) {
-          nearest = distance;
-          chosen = static_cast<int>(k);
-        }
-      }
-      if (chosen < 0) continue;
-      claimed[p] = chosen;
-      if (nearest < best_distance[chosen]) {
-        best_distance[chosen] = nearest;
-        best_peak[chosen] = static_cast<int>(p);
-      }
-    }
+    // One walk over the row's peaks and the active segments, both sorted by x: a peak continues
+    // the segment within max_step_px unless the next peak is nearer to that segment, or the
+    // next segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then
+    // end. `next` comes out sorted by x, as both walks are.
     next.clear();
-    continued.assign(active.size(), 0);
+    const auto step = static_cast<float>(options.max_step_px);
+    std::size_t j = 0;
+    auto pass_over = [&](const Active& act) {
+      if (y - act.last_y <= options.max_gap_rows) {
+        next.push_back(act);
+      } else {
+        finish(act);
+      }
+    };
     for (std::size_t p = 0; p < peaks.size(); ++p) {
       const Peak& peak = peaks[p];
-      const int k = claimed[p];
-      if (k >= 0 && best_peak[k] == static_cast<int>(p)) {
-        // Continue segment k, filling a gap by linear interpolation.
-        Active act = active[k];
+      while (j < active.size() && active[j].last_x < peak.x - step) pass_over(active[j++]);
+      // The nearer of the next two segments, if within reach.
+      while (j + 1 < active.size() &&
+             std::abs(active[j + 1].last_x - peak.x) < std::abs(active[j].last_x - peak.x)) {
+        pass_over(active[j++]);
+      }
+      const bool reach = j < active.size() && std::abs(active[j].last_x - peak.x) <= step;
+      const bool next_peak_nearer =
+          reach && p + 1 < peaks.size() &&
+          std::abs(peaks[p + 1].x - active[j].last_x) < std::abs(peak.x - active[j].last_x);
+      if (reach && !next_peak_nearer) {
+        // Continue segment j, filling a gap by linear interpolation.
+        Active act = active[j++];
         for (int gap_y = act.last_y + 1; gap_y < y; ++gap_y) {
           const float t =
               static_cast<float>(gap_y - act.last_y) / static_cast<float>(y - act.last_y);
@@ -282,28 +274,16 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
           ++act.length;
         }
         records.push_back({peak.x, peak.height, act.last_record});
-        continued[k] = 1;
         next.push_back({static_cast<int>(records.size()) - 1, peak.x, y, act.length + 1,
                         std::max(act.max_peak, peak.height)});
       } else {
-        // A new segment (a peak that lost its segment to a nearer peak starts one too).
+        // A new segment (also a peak whose segment goes to a nearer peak).
         records.push_back({peak.x, peak.height, -1});
         next.push_back({static_cast<int>(records.size()) - 1, peak.x, y, 1, peak.height});
       }
     }
-    // Segments not continued survive a gap of max_gap_rows, then end. The row's entries and the
-    // survivors are each in x order: one merge keeps the active list sorted.
-    survivors.clear();
-    for (std::size_t k = 0; k < active.size(); ++k) {
-      if (continued[k]) continue;
-      if (y - active[k].last_y <= options.max_gap_rows) {
-        survivors.push_back(active[k]);
-      } else {
-        finish(active[k]);
-      }
-    }
-    active.resize(next.size() + survivors.size());
-    std::merge(next.begin(), next.end(), survivors.begin(), survivors.end(), active.begin(), by_x);
+    while (j < active.size()) pass_over(active[j++]);
+    active.swap(next);
   }
   for (const Active& act : active) finish(act);
 
