@@ -1,8 +1,8 @@
 // Stripe extraction and the perception frame on a rendered 640x486 stereo pair, on one core,
-// against the floors and
-// baselines measured in the same binary: merely reading both image pairs, a plain scalar scan for
-// row maxima, and OpenCV's block matchers (StereoBM: 64 disparities, block 15; StereoSGBM: 64
-// disparities, block 5) on the same pair. Images are rendered outside the timed loops.
+// against the floors and baselines measured in the same binary: merely reading both image pairs, a
+// plain scalar scan for row maxima, and OpenCV's block matchers (StereoBM: 64 disparities, block
+// 15; StereoSGBM: 64 disparities, block 5) on the same pair. Images are rendered outside the timed
+// loops.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/calib3d.hpp>
@@ -110,29 +110,25 @@ BENCHMARK(BM_PerceptionFrame)
     ->Arg(static_cast<int>(stereo::Matcher::kOrdered))
     ->Unit(benchmark::kMicrosecond);
 
-void BM_OpenCvStereoBM(benchmark::State& state) {
+// OpenCV's block matchers, one thread, on the same stripe pair.
+void RunOpenCvMatcher(benchmark::State& state, cv::StereoMatcher& matcher) {
   cv::setNumThreads(1);
   const stereo::Scene& s = Pair();
-  auto matcher = cv::StereoBM::create(64, 15);
   cv::Mat disparity;
   for (auto _ : state) {
-    matcher->compute(s.stripes.left, s.stripes.right, disparity);
+    matcher.compute(s.stripes.left, s.stripes.right, disparity);
     benchmark::DoNotOptimize(disparity.data);
   }
   SetPixels(state);
 }
+
+void BM_OpenCvStereoBM(benchmark::State& state) {
+  RunOpenCvMatcher(state, *cv::StereoBM::create(64, 15));  // 64 disparities, block 15
+}
 BENCHMARK(BM_OpenCvStereoBM)->Unit(benchmark::kMicrosecond);
 
 void BM_OpenCvStereoSGBM(benchmark::State& state) {
-  cv::setNumThreads(1);
-  const stereo::Scene& s = Pair();
-  auto matcher = cv::StereoSGBM::create(0, 64, 5);
-  cv::Mat disparity;
-  for (auto _ : state) {
-    matcher->compute(s.stripes.left, s.stripes.right, disparity);
-    benchmark::DoNotOptimize(disparity.data);
-  }
-  SetPixels(state);
+  RunOpenCvMatcher(state, *cv::StereoSGBM::create(0, 64, 5));  // 64 disparities, block 5
 }
 BENCHMARK(BM_OpenCvStereoSGBM)->Unit(benchmark::kMicrosecond);
 
