@@ -86,6 +86,10 @@ Expected<void> MatchOptions::Validate() const {
     return Unexpected("MatchOptions.disparity: max (" + Number(disparity.max.constant_px) +
                       " px) must exceed min (" + Number(disparity.min.constant_px) + " px)");
   }
+  if (ordered_row_step < 1) {
+    return Unexpected("MatchOptions.ordered_row_step = " + std::to_string(ordered_row_step) +
+                      ": must be >= 1");
+  }
   if (!std::isfinite(no_match_gate) || !(no_match_gate > 0.0)) {
     return Unexpected("MatchOptions.no_match_gate = " + Number(no_match_gate) +
                       ": must be finite and > 0");
@@ -153,7 +157,8 @@ Expected<MatchResult> MatchSegments(std::span<const StripeSegment> left,
       break;
     case Matcher::kOrdered:
       result.pairs = match_internal::OrderedMatch(*left_summary, *right_summary, candidates.pairs,
-                                                  options.no_match_gate, &result.counts.components);
+                                                  options.no_match_gate, options.ordered_row_step,
+                                                  &result.counts.components);
       break;
   }
   if (result.pairs.empty()) {

@@ -1,15 +1,10 @@
 // Candidate pairs of the segment matcher: the epipolar and disparity constraints, tested through
 // an index so that most of the S x T pairs are never looked at, then the paper's penalties.
-//
-// Index: the right segments sorted by their least x. A right segment t can meet the disparity
-// constraint with a left segment s only if, at some shared row, x_t lies in
-// (x_s - max disparity, x_s - min disparity); over s's bounding box that confines x_min(t) to
-// [x_min(s) - max_hi - W, x_max(s) - min_lo), W the widest right segment's x extent, max_hi and
-// min_lo the bounds' extremes over the box's corners (an affine bound is extreme at a corner).
-// Only that slice of the sorted right segments is examined.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <opencv2/core/hal/intrin.hpp>
 #include <string>
 
 #include "match_internal.hpp"
@@ -61,6 +56,148 @@ double GreatestOver(const DisparityBound& b, double x0, double x1, double y0, do
          std::max(b.per_y * y0, b.per_y * y1);
 }
 
+// Least and greatest x of a segment's rows, and whether every x is finite: four rows at a time
+// (OpenCV's universal intrinsics; reading the rows is most of the matcher's memory traffic).
+struct RowRange {
+  float min = 0.0f;
+  float max = 0.0f;
+  bool finite = true;
+};
+
+RowRange ScanRows(const float* x, int rows) {
+  constexpr float kLargest = std::numeric_limits<float>::max();
+  RowRange range{x[0], x[0], true};
+  int i = 0;
+#if CV_SIMD128
+  if (rows >= 4) {
+    cv::v_float32x4 lo = cv::v_load(x), hi = lo;
+    const cv::v_float32x4 largest = cv::v_setall_f32(kLargest);
+    cv::v_float32x4 finite = cv::v_abs(lo) <= largest;
+    for (i = 4; i + 4 <= rows; i += 4) {
+      const cv::v_float32x4 v = cv::v_load(x + i);
+      lo = cv::v_min(lo, v);
+      hi = cv::v_max(hi, v);
+      finite = finite & (cv::v_abs(v) <= largest);
+    }
+    range = {cv::v_reduce_min(lo), cv::v_reduce_max(hi), cv::v_check_all(finite)};
+  }
+#endif
+  for (; i < rows; ++i) {
+    range.min = std::min(range.min, x[i]);
+    range.max = std::max(range.max, x[i]);
+    range.finite &= std::abs(x[i]) <= kLargest;
+  }
+  return range;
+}
+
+// End-point rule: the right segments grouped by first row, each group sorted by x on that row.
+// A left segment s visits the groups within the tolerance of its first row and, in each, the
+// x range (x_s - max, x_s - min) of its first end point's disparity window.
+class FirstRowIndex {
+ public:
+  explicit FirstRowIndex(std::span<const SegmentSummary> right) {
+    keys_.reserve(right.size());
+    for (int j = 0; j < static_cast<int>(right.size()); ++j) {
+      keys_.push_back({right[j].y_first, right[j].x[0], j});
+    }
+    std::sort(keys_.begin(), keys_.end(), [](const Key& a, const Key& b) {
+      if (a.y != b.y) return a.y < b.y;
+      return a.x < b.x || (a.x == b.x && a.index < b.index);
+    });
+    for (int k = 0; k < static_cast<int>(keys_.size()); ++k) {
+      if (k == 0 || keys_[k].y != keys_[k - 1].y) {
+        group_y_.push_back(keys_[k].y);
+        group_start_.push_back(k);
+      }
+    }
+    group_start_.push_back(static_cast<int>(keys_.size()));
+  }
+
+  template <typename Test>
+  void Visit(const SegmentSummary& s, const MatchOptions& options, Test&& test) const {
+    const double tolerance = options.epipolar_tolerance_px;
+    const double x0 = s.x[0], y0 = s.y_first;
+    const double from = x0 - options.disparity.max.At(x0, y0);
+    const double to = x0 - options.disparity.min.At(x0, y0);
+    if (!(from < to)) return;
+    auto g = std::lower_bound(group_y_.begin(), group_y_.end(), y0 - tolerance,
+                              [](int y, double v) { return y < v; }) -
+             group_y_.begin();
+    for (; g < static_cast<std::ptrdiff_t>(group_y_.size()) && group_y_[g] <= y0 + tolerance; ++g) {
+      const auto begin = keys_.begin() + group_start_[g], end = keys_.begin() + group_start_[g + 1];
+      for (auto k = std::lower_bound(begin, end, from,
+                                     [](const Key&key, double v) { return key.x < v; });
+           k != end && k->x < to; ++k) {
+        test(k->index);
+      }
+    }
+  }
+
+ private:
+  struct Key {
+    int y;
+    float x;
+    int index;
+  };
+  std::vector<Key> keys_;
+  std::vector<int> group_y_;
+  std::vector<int> group_start_;
+};
+
+// Row-overlap rule: the right segments sorted by least x. A right segment t can meet the
+// disparity constraint with s only if, at some shared row, x_t lies in (x_s - max, x_s - min);
+// over s's bounding box that confines x_min(t) to [x_min(s) - max_hi - W, x_max(s) - min_lo),
+// W the widest right segment's x extent, max_hi and min_lo the bounds' extremes over the box
+// (an affine bound is extreme at a corner).
+class ExtentIndex {
+ public:
+  explicit ExtentIndex(std::span<const SegmentSummary> right) {
+    std::vector<int> order(right.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return right[a].x_min < right[b].x_min || (right[a].x_min == right[b].x_min && a < b);
+    });
+    x_min_.reserve(right.size());
+    boxes_.reserve(right.size());
+    for (const int j : order) {
+      const SegmentSummary& t = right[j];
+      x_min_.push_back(t.x_min);
+      boxes_.push_back({t.x_max, t.y_first, t.y_last, j});
+      widest_ = std::max(widest_, t.x_max - t.x_min);
+    }
+  }
+
+  // Calls test(j) for every right segment j whose box can meet s's (x_max and rows checked here
+  // on the index's own contiguous copy, the rest by the caller).
+  template <typename Test>
+  void Visit(const SegmentSummary& s, const MatchOptions& options, Test&& test) const {
+    const double y0 = s.y_first, y1 = s.y_last;
+    const double min_lo = LeastOver(options.disparity.min, s.x_min, s.x_max, y0, y1);
+    const double max_hi = GreatestOver(options.disparity.max, s.x_min, s.x_max, y0, y1);
+    const double lowest = s.x_min - max_hi;  // no right x at or below this can pair with s
+    const double to = s.x_max - min_lo;      // nor at or above this
+    if (!(lowest < to)) return;
+    for (auto k = std::lower_bound(x_min_.begin(), x_min_.end(), lowest - widest_) - x_min_.begin();
+         k < static_cast<std::ptrdiff_t>(x_min_.size()) && x_min_[k] < to; ++k) {
+      const Box& box = boxes_[k];
+      if (box.x_max > lowest && box.y_first <= s.y_last && box.y_last >= s.y_first) {
+        test(box.index);
+      }
+    }
+  }
+
+ private:
+  struct Box {
+    float x_max;
+    int y_first;
+    int y_last;
+    int index;
+  };
+  std::vector<float> x_min_;
+  std::vector<Box> boxes_;
+  float widest_ = 0.0f;
+};
+
 }  // namespace
 
 Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> segments,
@@ -68,27 +205,23 @@ Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> s
   std::vector<SegmentSummary> out(segments.size());
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const StripeSegment& segment = segments[i];
-    const std::string name = std::string(side) + "[" + std::to_string(i) + "]";
-    if (segment.x.empty()) return Unexpected(name + ": the segment has no rows");
+    auto name = [&] { return std::string(side) + "[" + std::to_string(i) + "]"; };
+    if (segment.x.empty()) return Unexpected(name() + ": the segment has no rows");
     if (segment.x.size() > static_cast<std::size_t>(1 << 24)) {
-      return Unexpected(name + ": " + std::to_string(segment.x.size()) + " rows is not a segment");
+      return Unexpected(name() + ": " + std::to_string(segment.x.size()) +
+                        " rows is not a segment");
     }
     const int rows = static_cast<int>(segment.x.size());
     // y_last = y_first + rows - 1 must not overflow an int.
     if (segment.y_first > (1 << 30) || segment.y_first < -(1 << 30)) {
-      return Unexpected(name + ": y_first " + std::to_string(segment.y_first) + " is out of range");
+      return Unexpected(name() + ": y_first " + std::to_string(segment.y_first) +
+                        " is out of range");
     }
-    float x_min = segment.x[0], x_max = segment.x[0];
-    bool finite = true;
-    for (const float x : segment.x) {
-      finite &= std::isfinite(x);
-      x_min = std::min(x_min, x);
-      x_max = std::max(x_max, x);
-    }
-    if (!finite) {
+    const RowRange range = ScanRows(segment.x.data(), rows);
+    if (!range.finite) {
       const auto bad = std::find_if(segment.x.begin(), segment.x.end(),
                                     [](float x) { return !std::isfinite(x); });
-      return Unexpected(name + ": x[" + std::to_string(bad - segment.x.begin()) +
+      return Unexpected(name() + ": x[" + std::to_string(bad - segment.x.begin()) +
                         "] is not a finite number");
     }
     SegmentSummary& s = out[i];
@@ -96,8 +229,8 @@ Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> s
     s.y_first = segment.y_first;
     s.y_last = segment.y_first + rows - 1;
     s.rows = rows;
-    s.x_min = x_min;
-    s.x_max = x_max;
+    s.x_min = range.min;
+    s.x_max = range.max;
     s.x_position = 0.5 * (static_cast<double>(segment.x.front()) + segment.x.back());
     s.y_position = 0.5 * (static_cast<double>(s.y_first) + s.y_last);
   }
@@ -110,37 +243,23 @@ CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const Se
   set.counts.pairs = static_cast<std::int64_t>(left.size()) * right.size();
   if (left.empty() || right.empty()) return set;
 
-  std::vector<int> by_x(right.size());
-  std::iota(by_x.begin(), by_x.end(), 0);
-  std::sort(by_x.begin(), by_x.end(), [&](int a, int b) {
-    return right[a].x_min < right[b].x_min || (right[a].x_min == right[b].x_min && a < b);
-  });
-  std::vector<float> sorted_x_min(right.size());
-  float widest = 0.0f;
-  for (std::size_t k = 0; k < by_x.size(); ++k) {
-    const SegmentSummary& t = right[by_x[k]];
-    sorted_x_min[k] = t.x_min;
-    widest = std::max(widest, t.x_max - t.x_min);
-  }
-
+  const FirstRowIndex first_rows(options.epipolar == EpipolarRule::kEndPoints ? right
+                                                                              : right.first(0));
+  const ExtentIndex extents(options.epipolar == EpipolarRule::kRowOverlap ? right : right.first(0));
   std::vector<RawCandidate> raw;
   double max_p[3] = {0.0, 0.0, 0.0};
   std::vector<int> found;
   for (std::size_t i = 0; i < left.size(); ++i) {
     const SegmentSummary& s = left[i];
-    const double y0 = s.y_first, y1 = s.y_last;
-    const double min_lo = LeastOver(options.disparity.min, s.x_min, s.x_max, y0, y1);
-    const double max_hi = GreatestOver(options.disparity.max, s.x_min, s.x_max, y0, y1);
-    const double from = s.x_min - max_hi - widest;
-    const double to = s.x_max - min_lo;
-    if (!(from < to)) continue;
-    auto k = static_cast<std::size_t>(
-        std::lower_bound(sorted_x_min.begin(), sorted_x_min.end(), from) - sorted_x_min.begin());
     found.clear();
-    for (; k < by_x.size() && sorted_x_min[k] < to; ++k) {
-      ++set.counts.examined;
-      const int j = by_x[k];
+    auto test = [&](int j) {
+      ++set.counts.examined;  // pairs whose boxes can meet: tested against the constraints
       if (MeetsConstraints(s, right[j], options)) found.push_back(j);
+    };
+    if (options.epipolar == EpipolarRule::kEndPoints) {
+      first_rows.Visit(s, options, test);
+    } else {
+      extents.Visit(s, options, test);
     }
     std::sort(found.begin(), found.end());
     for (const int j : found) {

@@ -33,15 +33,17 @@ Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> s
 CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const SegmentSummary> right,
                         const MatchOptions& options);
 
-// The ordering-constrained matcher: for every epipolar band (a run of rows over which the set
-// of candidates whose segments both cover it does not change), the chain of candidates in
-// left-to-right order in both images of greatest total gain no_match_gate - P; each pair earns
-// the band's rows as votes, and the pairs are taken greedily by votes (then penalty) into an at
-// most one-to-one set. `bands` receives the number of bands.
+// The ordering-constrained matcher: within each connected component of the candidate graph and
+// each epipolar band (a run of rows over which the set of the component's candidates whose
+// segments both cover it does not change), the chain of candidates in left-to-right order in
+// both images of greatest total gain no_match_gate - P; each pair earns the band's rows as
+// votes, and the pairs are taken greedily by votes (then penalty) into an at most one-to-one
+// set. Bands start at most once every `row_step` rows (MatchOptions::ordered_row_step). `bands`
+// receives the number of bands over all components.
 std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
                                       std::span<const SegmentSummary> right,
                                       std::span<const SegmentPair> candidates, double no_match_gate,
-                                      int* bands);
+                                      int row_step, int* bands);
 
 // OptimalAssignment, also giving the number of connected components it solved.
 std::vector<SegmentPair> AssignByComponents(std::span<const SegmentPair> candidates,

@@ -2,10 +2,16 @@
 //
 // On one row (an epipolar line) the stripes of a continuous surface appear in the same
 // left-to-right order in both images, so the pairs matched on that row should form a chain
-// increasing in both images' x. Rows are grouped into bands: the rows are cut wherever a
-// candidate's shared rows begin or end, so within a band the set of candidates whose segments
-// both cover it, and their order, does not change, and one programme serves every row of it.
-// With skip cost g / 2 per unmatched segment the programme minimises
+// increasing in both images' x. The order is kept among the pairs that compete, i.e. within one
+// connected component of the candidate graph: pairs of different components share no segment,
+// so ordering them against each other could only drop pairs (wrongly where a thin object stands
+// in front of the table, which breaks the order). Each component's rows are cut into bands where
+// one of its candidates' shared rows begin or end, so that the set of candidates whose two
+// segments both cover a band, and their order, hardly changes within it, and one programme, on
+// the band's first row, serves every row of the band. Cuts closer than ordered_row_step rows to
+// the previous one are skipped (1 keeps every cut: the set is then exactly constant), except
+// that every candidate gets the first of its shared rows as a cut when no kept cut falls among
+// them. With skip cost g / 2 per unmatched segment the programme minimises
 //   sum_{matched} P + (g / 2) (unmatched left + unmatched right),
 // which is the chain of greatest total gain g - P over the band's candidates with P < g: a
 // longest weighted chain in two dimensions, found in O(K log K) for K candidates by sweeping
@@ -41,33 +47,163 @@ class PrefixBest {
   std::vector<std::pair<double, int>> tree_;
 };
 
-// Ranks 1..n of the distinct segments among `ids` by x on row y (ties: lower index).
-int RankSegments(std::span<const SegmentSummary> segments, std::vector<int>& ids, int y,
-                 std::vector<int>& rank_of) {
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
-    const float xa = segments[a].XAt(y), xb = segments[b].XAt(y);
-    return xa < xb || (xa == xb && a < b);
-  });
-  for (std::size_t k = 0; k < ids.size(); ++k) rank_of[ids[k]] = static_cast<int>(k) + 1;
-  return static_cast<int>(ids.size());
+// A candidate worth matching and the rows its two segments share.
+struct Live {
+  int candidate;
+  int lo;
+  int hi;
+};
+
+int Find(std::vector<int>& parent, int x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
 }
+
+// The programme over one component's candidates, band by band; adds votes, returns the bands.
+class BandVoter {
+ public:
+  BandVoter(std::span<const SegmentSummary> left, std::span<const SegmentSummary> right,
+            std::span<const SegmentPair> candidates, double no_match_gate)
+      : left_(left),
+        right_(right),
+        candidates_(candidates),
+        gate_(no_match_gate),
+        votes_(candidates.size(), 0.0),
+        previous_(candidates.size(), -1),
+        rank_left_(left.size()),
+        rank_right_(right.size()),
+        seen_left_(left.size(), 0),
+        seen_right_(right.size(), 0) {}
+
+  // Bands start at the cuts (where a candidate's shared rows begin or end) that lie at least
+  // `step` rows after the previous kept cut, plus the first shared row of any candidate that
+  // would otherwise hold no band start; each band runs to the next start.
+  int Vote(std::span<const Live> component, int step) {
+    cuts_.clear();
+    for (const Live& l : component) {
+      cuts_.push_back(l.lo);
+      cuts_.push_back(l.hi + 1);
+    }
+    std::sort(cuts_.begin(), cuts_.end());
+    cuts_.erase(std::unique(cuts_.begin(), cuts_.end()), cuts_.end());
+    starts_.clear();
+    for (std::size_t k = 0; k + 1 < cuts_.size(); ++k) {
+      if (starts_.empty() || cuts_[k] >= starts_.back() + step) starts_.push_back(cuts_[k]);
+    }
+    if (step > 1) {
+      const std::size_t kept = starts_.size();
+      for (const Live& l : component) {
+        const auto next = std::lower_bound(starts_.begin(), starts_.begin() + kept, l.lo);
+        if (next == starts_.begin() + kept || *next > l.hi) starts_.push_back(l.lo);
+      }
+      std::sort(starts_.begin(), starts_.end());
+      starts_.erase(std::unique(starts_.begin(), starts_.end()), starts_.end());
+    }
+    starts_.push_back(cuts_.back());  // the end of the last band
+    // Sweep the band starts with the candidates sorted by first shared row: `active_` holds
+    // those whose shared rows contain the current start.
+    by_lo_.assign(component.begin(), component.end());
+    std::sort(by_lo_.begin(), by_lo_.end(), [](const Live& a, const Live& b) {
+      return a.lo < b.lo || (a.lo == b.lo && a.candidate < b.candidate);
+    });
+    active_.clear();
+    std::size_t next = 0;
+    const int bands = static_cast<int>(starts_.size()) - 1;
+    for (int b = 0; b < bands; ++b) {
+      const int y = starts_[b];
+      while (next < by_lo_.size() && by_lo_[next].lo <= y) active_.push_back(by_lo_[next++]);
+      active_.erase(
+          std::remove_if(active_.begin(), active_.end(), [y](const Live& l) { return l.hi < y; }),
+          active_.end());
+      if (!active_.empty()) VoteInBand(y, starts_[b + 1] - y);
+    }
+    return bands;
+  }
+
+  const std::vector<double>& votes() const { return votes_; }
+
+ private:
+  // Ranks 1..n, by x on row y (ties: lower index), of the distinct segments in `ids`, which
+  // holds each segment once.
+  static int Rank(std::span<const SegmentSummary> segments, std::vector<int>& ids, int y,
+                  std::vector<int>& rank_of) {
+    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+      const float xa = segments[a].XAt(y), xb = segments[b].XAt(y);
+      return xa < xb || (xa == xb && a < b);
+    });
+    for (std::size_t k = 0; k < ids.size(); ++k) rank_of[ids[k]] = static_cast<int>(k) + 1;
+    return static_cast<int>(ids.size());
+  }
+
+  void VoteInBand(int y, int rows) {
+    ++stamp_;
+    left_ids_.clear();
+    right_ids_.clear();
+    for (const Live& l : active_) {
+      const SegmentPair& c = candidates_[l.candidate];
+      if (seen_left_[c.left] != stamp_) seen_left_[c.left] = stamp_, left_ids_.push_back(c.left);
+      if (seen_right_[c.right] != stamp_) {
+        seen_right_[c.right] = stamp_;
+        right_ids_.push_back(c.right);
+      }
+    }
+    const int left_count = Rank(left_, left_ids_, y, rank_left_);
+    const int right_count = Rank(right_, right_ids_, y, rank_right_);
+    // Sweep by left rank (a counting sort); within one left rank by decreasing right rank, so
+    // that no chain holds two pairs of one left segment.
+    bucket_.assign(left_count + 2, 0);
+    for (const Live& l : active_) ++bucket_[rank_left_[candidates_[l.candidate].left] + 1];
+    for (int r = 1; r < left_count + 2; ++r) bucket_[r] += bucket_[r - 1];
+    band_.resize(active_.size());
+    for (const Live& l : active_) {
+      band_[bucket_[rank_left_[candidates_[l.candidate].left]]++] = l.candidate;
+    }
+    auto right_rank = [&](int k) { return rank_right_[candidates_[k].right]; };
+    for (std::size_t begin = 0; begin < band_.size();) {
+      std::size_t end = begin + 1;
+      const int rank = rank_left_[candidates_[band_[begin]].left];
+      while (end < band_.size() && rank_left_[candidates_[band_[end]].left] == rank) ++end;
+      std::sort(band_.begin() + begin, band_.begin() + end,
+                [&](int a, int c) { return right_rank(a) > right_rank(c); });
+      begin = end;
+    }
+    best_.Reset(right_count);
+    for (const int k : band_) {
+      const int r = right_rank(k);
+      const auto [before, link] = best_.Query(r - 1);
+      previous_[k] = link;
+      best_.Update(r, before + (gate_ - candidates_[k].penalty), k);
+    }
+    for (int k = best_.Query(right_count).second; k >= 0; k = previous_[k]) votes_[k] += rows;
+  }
+
+  std::span<const SegmentSummary> left_, right_;
+  std::span<const SegmentPair> candidates_;
+  double gate_;
+  std::vector<double> votes_;
+  std::vector<int> previous_;
+  std::vector<int> rank_left_, rank_right_;
+  std::vector<int> seen_left_, seen_right_;  // stamp_ of the band that last listed each segment
+  int stamp_ = 0;
+  std::vector<int> cuts_, starts_, band_, left_ids_, right_ids_, bucket_;
+  std::vector<Live> by_lo_, active_;
+  PrefixBest best_;
+};
 
 }  // namespace
 
 std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
                                       std::span<const SegmentSummary> right,
                                       std::span<const SegmentPair> candidates, double no_match_gate,
-                                      int* bands) {
-  // Candidates worth matching that share rows, with their shared rows [lo, hi].
-  struct Live {
-    int candidate;
-    int lo;
-    int hi;
-  };
+                                      int row_step, int* bands) {
+  HMI_CHECK(row_step >= 1);
+  const int S = static_cast<int>(left.size());
   std::vector<Live> live;
-  std::vector<int> cuts;
+  std::vector<int> parent(left.size() + right.size());
+  std::iota(parent.begin(), parent.end(), 0);
   for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
     const SegmentPair& c = candidates[k];
     if (!(c.penalty < no_match_gate)) continue;
@@ -75,66 +211,33 @@ std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
     const int hi = std::min(left[c.left].y_last, right[c.right].y_last);
     if (lo > hi) continue;
     live.push_back({k, lo, hi});
-    cuts.push_back(lo);
-    cuts.push_back(hi + 1);
+    parent[Find(parent, c.left)] = Find(parent, S + c.right);
   }
-  std::sort(cuts.begin(), cuts.end());
-  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-  const int band_count = cuts.empty() ? 0 : static_cast<int>(cuts.size()) - 1;
+  // The live candidates grouped by component.
+  std::vector<int> root(live.size());
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    root[i] = Find(parent, candidates[live[i].candidate].left);
+  }
+  std::vector<int> order(live.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return root[a] < root[b] || (root[a] == root[b] && a < b); });
+  std::vector<Live> grouped;
+  grouped.reserve(live.size());
+  for (const int i : order) grouped.push_back(live[i]);
+
+  BandVoter voter(left, right, candidates, no_match_gate);
+  int band_count = 0;
+  for (std::size_t begin = 0; begin < order.size();) {
+    std::size_t end = begin + 1;
+    while (end < order.size() && root[order[end]] == root[order[begin]]) ++end;
+    band_count +=
+        voter.Vote(std::span<const Live>(grouped.data() + begin, grouped.data() + end), row_step);
+    begin = end;
+  }
   if (bands) *bands = band_count;
 
-  // Members of each band (band b covers rows cuts[b] .. cuts[b + 1] - 1), as one array.
-  auto band_of = [&](int y) {
-    return static_cast<int>(std::lower_bound(cuts.begin(), cuts.end(), y) - cuts.begin());
-  };
-  std::vector<int> offset(band_count + 1, 0);
-  for (const Live& l : live) {
-    for (int b = band_of(l.lo), last = band_of(l.hi + 1); b < last; ++b) ++offset[b + 1];
-  }
-  std::partial_sum(offset.begin(), offset.end(), offset.begin());
-  std::vector<int> members(offset[band_count]);
-  std::vector<int> fill(offset.begin(), offset.end() - 1);
-  for (int i = 0; i < static_cast<int>(live.size()); ++i) {
-    for (int b = band_of(live[i].lo), last = band_of(live[i].hi + 1); b < last; ++b) {
-      members[fill[b]++] = live[i].candidate;
-    }
-  }
-
-  std::vector<double> votes(candidates.size(), 0.0);
-  std::vector<int> rank_left(left.size()), rank_right(right.size());
-  std::vector<int> left_ids, right_ids, order, previous(candidates.size(), -1);
-  PrefixBest best;
-  for (int b = 0; b < band_count; ++b) {
-    const std::span<const int> band(members.data() + offset[b], offset[b + 1] - offset[b]);
-    if (band.empty()) continue;
-    const int y = cuts[b];
-    left_ids.clear();
-    right_ids.clear();
-    for (const int k : band) {
-      left_ids.push_back(candidates[k].left);
-      right_ids.push_back(candidates[k].right);
-    }
-    RankSegments(left, left_ids, y, rank_left);
-    const int right_count = RankSegments(right, right_ids, y, rank_right);
-    // Sweep by left rank; within one left rank by decreasing right rank, so that no chain holds
-    // two pairs of one left segment.
-    order.assign(band.begin(), band.end());
-    std::sort(order.begin(), order.end(), [&](int a, int c) {
-      const int la = rank_left[candidates[a].left], lc = rank_left[candidates[c].left];
-      if (la != lc) return la < lc;
-      return rank_right[candidates[a].right] > rank_right[candidates[c].right];
-    });
-    best.Reset(right_count);
-    for (const int k : order) {
-      const int r = rank_right[candidates[k].right];
-      const auto [before, link] = best.Query(r - 1);
-      previous[k] = link;
-      best.Update(r, before + (no_match_gate - candidates[k].penalty), k);
-    }
-    const double rows = cuts[b + 1] - cuts[b];
-    for (int k = best.Query(right_count).second; k >= 0; k = previous[k]) votes[k] += rows;
-  }
-
+  const std::vector<double>& votes = voter.votes();
   std::vector<int> voted;
   for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
     if (votes[k] > 0.0) voted.push_back(k);

@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include "match_internal.hpp"
 
@@ -32,17 +31,12 @@ std::vector<SegmentPair> AdjustToOneToOne(std::span<const SegmentPair> candidate
   }
 
   // Each left segment's candidates by increasing penalty (ties: lower right index), as one array.
-  std::vector<int> order(candidates.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    const SegmentPair& x = candidates[a];
-    const SegmentPair& y = candidates[b];
+  std::vector<SegmentPair> list(candidates.begin(), candidates.end());
+  std::sort(list.begin(), list.end(), [](const SegmentPair& x, const SegmentPair& y) {
     if (x.left != y.left) return x.left < y.left;
     if (x.penalty != y.penalty) return x.penalty < y.penalty;
     return x.right < y.right;
   });
-  std::vector<SegmentPair> list(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) list[k] = candidates[order[k]];
   std::vector<int> end(S, 0);   // one past each left segment's last entry in `list`
   std::vector<int> next(S, 0);  // each left segment's current proposal in `list`
   for (int k = static_cast<int>(list.size()) - 1; k >= 0; --k) next[list[k].left] = k;

@@ -123,6 +123,11 @@ struct MatchOptions {
   // (whose ends differ by occlusion, so P_2 and P_3 are large) than they save false ones.
   // Finite, > 0. The paper's matcher has no gate.
   double no_match_gate = 1.0;
+  // kOrdered: the least height of an epipolar band, rows. Bands start where a candidate's shared
+  // rows begin or end, but at most one every ordered_row_step rows (plus the first shared row of
+  // a candidate that would hold none), so the programme runs on about height / step rows of each
+  // component; 1 solves every elementary band exactly. >= 1.
+  int ordered_row_step = 8;
 
   // An Error naming the first bad option and its value.
   Expected<void> Validate() const;
