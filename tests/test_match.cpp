@@ -91,28 +91,30 @@ int MaximumMatching(const std::set<std::pair<int, int>>& pairs) {
   return size;
 }
 
-// Seeds 500..519, rendered once per test binary run (supersample 1: only the truth is used).
+// One rendered scene's truth (supersample 1: only the truth is used).
+TruthScene RenderTruth(int seed) {
+  synth::RenderOptions options;
+  options.imaging.supersample = 1;
+  const synth::RenderedScene rendered = synth::RenderScene(synth::MakeRandomScene(seed), options);
+  TruthScene scene;
+  std::map<int, int> left_index, right_index;
+  scene.left = Converted(rendered.truth.segments_left, left_index);
+  scene.right = Converted(rendered.truth.segments_right, right_index);
+  for (const stereo::TruthPair& p : rendered.truth.pairs) {
+    scene.pairs.insert({left_index.at(p.left), right_index.at(p.right)});
+  }
+  scene.achievable = MaximumMatching(scene.pairs);
+  scene.P_left = rendered.scene.left.P;
+  scene.P_right = rendered.scene.right.P;
+  scene.table_z = rendered.scene.table_z;
+  return scene;
+}
+
+// Seeds 500..519, rendered once per test process.
 const std::vector<TruthScene>& Scenes() {
   static const std::vector<TruthScene> scenes = [] {
     std::vector<TruthScene> out;
-    synth::RenderOptions options;
-    options.imaging.supersample = 1;
-    for (int seed = 500; seed < 520; ++seed) {
-      const synth::SceneSpec spec = synth::MakeRandomScene(seed);
-      const synth::RenderedScene rendered = synth::RenderScene(spec, options);
-      TruthScene scene;
-      std::map<int, int> left_index, right_index;
-      scene.left = Converted(rendered.truth.segments_left, left_index);
-      scene.right = Converted(rendered.truth.segments_right, right_index);
-      for (const stereo::TruthPair& p : rendered.truth.pairs) {
-        scene.pairs.insert({left_index.at(p.left), right_index.at(p.right)});
-      }
-      scene.achievable = MaximumMatching(scene.pairs);
-      scene.P_left = rendered.scene.left.P;
-      scene.P_right = rendered.scene.right.P;
-      scene.table_z = rendered.scene.table_z;
-      out.push_back(std::move(scene));
-    }
+    for (int seed = 500; seed < 520; ++seed) out.push_back(RenderTruth(seed));
     return out;
   }();
   return scenes;
@@ -210,6 +212,8 @@ TEST(MatchOptions, ValidateNamesTheBadOption) {
   EXPECT_NE(message([&](MatchOptions& o) { o.min_row_overlap = nan; }).find("min_row_overlap"),
             std::string::npos);
   EXPECT_NE(message([](MatchOptions& o) { o.no_match_gate = 0; }).find("no_match_gate"),
+            std::string::npos);
+  EXPECT_NE(message([](MatchOptions& o) { o.ordered_row_step = 0; }).find("ordered_row_step"),
             std::string::npos);
   EXPECT_NE(
       message([](MatchOptions& o) { o.epipolar = static_cast<EpipolarRule>(7); }).find("epipolar"),
@@ -498,7 +502,7 @@ TEST(FindCandidates, IndexAgreesWithAScanOfEveryPair) {
       EXPECT_LT(found->counts.examined, found->counts.pairs / 2);  // the index prunes
     }
   }
-  const TruthScene& scene = Scenes()[3];
+  const TruthScene scene = RenderTruth(503);
   for (const MatchOptions& options : {PaperOptions(scene), VolumeOptions(scene)}) {
     const auto found = stereo::FindCandidates(scene.left, scene.right, options);
     ASSERT_TRUE(found);
@@ -613,6 +617,30 @@ TEST(OrderedMatcher, KeepsLeftToRightOrder) {
   EXPECT_NE(gated->empty_reason.find("no_match_gate"), std::string::npos);
 }
 
+// Two cheap pairs that cross (left 0 -> right 1 and left 1 -> right 0 on the same rows) are
+// what the assignment takes; the ordered matcher keeps only the better of them, in both its
+// exact (step 1) and its sampled form.
+TEST(OrderedMatcher, NeverMatchesCrossingPairs) {
+  const std::vector<StripeSegment> left = {Line(0, 100, 100), Line(0, 60, 115)};
+  const std::vector<StripeSegment> right = {Line(0, 60, 50), Line(0, 100, 65)};
+  MatchOptions options;
+  options.epipolar = EpipolarRule::kRowOverlap;
+  options.disparity = {{30, 0, 0}, {70, 0, 0}};
+  const auto assigned = MatchSegments(left, right, options, Matcher::kAssignment);
+  ASSERT_TRUE(assigned);
+  ASSERT_EQ(assigned->pairs.size(), 2u);
+  EXPECT_EQ(assigned->pairs[0].right, 1);
+  EXPECT_EQ(assigned->pairs[1].right, 0);
+  for (const int step : {1, 8}) {
+    options.ordered_row_step = step;
+    const auto ordered = MatchSegments(left, right, options, Matcher::kOrdered);
+    ASSERT_TRUE(ordered);
+    ASSERT_EQ(ordered->pairs.size(), 1u) << step;
+    EXPECT_EQ(ordered->pairs[0].left, 0);
+    EXPECT_EQ(ordered->pairs[0].right, 1);
+  }
+}
+
 // Random sets of every size, degenerate ones included (one-row segments, equal x, overlapping
 // copies): every matcher returns an at most one-to-one subset of the candidates, and the
 // assignment's total cost is never above the other two matchers'. Runs under ASan and UBSan.
@@ -688,8 +716,8 @@ void ExpectAccuracy(const char* config,
 // The paper's window is too wide for this rig: disparities span 52..107 px against a 16 px
 // stripe spacing, every full-height table stripe has 5 to 8 candidates alike in y and length,
 // and the x penalty picks the least disparity. A quarter of the true pairs also fail the
-// end-point rule. Scores: about 0.60 / 0.47 (paper), 0.59 / 0.46 (assignment), 0.64 / 0.49
-// (ordered); a broken matcher falls far below even these.
+// end-point rule. Scores: about 0.60 / 0.47 (paper), 0.59 / 0.46 (paper, lower penalty, and
+// assignment), 0.63 / 0.49 (ordered); a broken matcher falls far below even these.
 TEST(MatchAccuracy, PaperConstraints) {
   using stereo::ConflictRule;
   ExpectAccuracy("paper window", PaperOptions,
@@ -700,9 +728,10 @@ TEST(MatchAccuracy, PaperConstraints) {
 }
 
 // Inside the working volume a left segment keeps one or two candidates and the best matchers
-// reach every true pair a one-to-one matcher can: precision 0.998, recall 0.960 (the paper's
-// matcher with the lower-penalty rule, the ordered matcher). The regret rule lets a segment
-// with a single (wrong) candidate evict the right one: 0.93 / 0.90.
+// reach (nearly) every true pair a one-to-one matcher can: precision 0.998, recall 0.960 (the
+// paper's matcher with the lower-penalty rule), 0.997 / 0.959 (ordered), 0.986 / 0.951
+// (assignment). The regret rule lets a segment with a single (wrong) candidate evict the right
+// one: 0.93 / 0.90.
 TEST(MatchAccuracy, WorkingVolume) {
   using stereo::ConflictRule;
   ExpectAccuracy("working volume", VolumeOptions,
