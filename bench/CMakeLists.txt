@@ -12,3 +12,4 @@ endfunction()
 
 hmi_add_bench(bench_synth synth::synth stereo::stereo)
 hmi_add_bench(bench_stripes stereo::stereo synth::synth opencv_calib3d)
+hmi_add_bench(bench_match stereo::stereo synth::synth)
