@@ -81,6 +81,9 @@ enum class ConflictRule {
   // left segment that would lose more by moving to its next best (the larger regret) keeps it.
   kRegret,
   // The left segment of lower P(s, t) keeps it; the example's outcome too (1.622 < 4.954).
+  // On the renderer's truth segments, row overlap inside the working volume, it scores pair
+  // precision / recall 0.998 / 0.960 against kRegret's 0.93 / 0.90, which lets a segment with a
+  // single, wrong candidate evict the right one (tests/test_match.cpp, MatchAccuracy).
   kLowerPenalty,
 };
 
