@@ -79,13 +79,14 @@ void BM_ExtractStripesBothImages(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractStripesBothImages)->Unit(benchmark::kMicrosecond);
 
-// The whole perception frame so far: extraction of both images, matching (ordered matcher, row
-// overlap, working-volume disparity window), triangulation of every matched row.
+// The whole perception frame so far: extraction of both images, matching (row overlap, the
+// working-volume disparity window, lower-penalty conflicts), triangulation of every matched row.
 void BM_PerceptionFrame(benchmark::State& state) {
   const stereo::Scene& s = Pair();
   stereo::MatchOptions options;
   options.epipolar = stereo::EpipolarRule::kRowOverlap;
-  options.disparity = *stereo::WorkingVolumeDisparity(s.left.P, s.right.P, s.table_z, 0.35, 2.0);
+  options.conflict = stereo::ConflictRule::kLowerPenalty;
+  options.disparity = *stereo::WorkingVolumeDisparity(s.left.P, s.right.P, s.table_z, 0.15, 1.0);
   const auto matcher = static_cast<stereo::Matcher>(state.range(0));
   std::size_t points = 0;
   for (auto _ : state) {

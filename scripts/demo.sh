@@ -16,7 +16,7 @@ mkdir -p "$out"
 echo "== the bundled sample scene"
 build/release/tools/scene-view datasets/samples/put-that-there --png "$out/put-that-there.png"
 echo "== perception on it: stripes in both images, segment matching, 3D"
-build/release/tools/stripe-match datasets/samples/put-that-there --matcher ordered --epipolar overlap \
+build/release/tools/stripe-match datasets/samples/put-that-there --matcher paper --conflict lower --epipolar overlap \
   --json "$out/put-that-there-match.json" --overlay "$out/put-that-there-match.png" \
   --ply "$out/put-that-there.ply"
 echo "== a new random scene"

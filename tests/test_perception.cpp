@@ -32,8 +32,9 @@ void RunFrame(const synth::RenderedScene& r, stereo::Matcher matcher, Totals& to
   ASSERT_TRUE(left && right);
   stereo::MatchOptions options;
   options.epipolar = stereo::EpipolarRule::kRowOverlap;
+  options.conflict = stereo::ConflictRule::kLowerPenalty;
   const auto window =
-      stereo::WorkingVolumeDisparity(r.scene.left.P, r.scene.right.P, r.scene.table_z, 0.35, 2.0);
+      stereo::WorkingVolumeDisparity(r.scene.left.P, r.scene.right.P, r.scene.table_z, 0.15, 1.0);
   ASSERT_TRUE(window.has_value()) << window.error().message;
   options.disparity = *window;
   const auto matched = stereo::MatchSegments(left->segments, right->segments, options, matcher);
@@ -72,10 +73,11 @@ void RunFrame(const synth::RenderedScene& r, stereo::Matcher matcher, Totals& to
 
 TEST(Perception, MatchersScoredOnRenderedScenes) {
   // Over 20 scenes at the renderer's defaults: every matcher's pair precision and recall are
-  // printed; the best of them (ordered, row-overlap epipolar rule) keeps precision >= 0.72 and
-  // recall >= 0.92 (where it stands now: a floor against regressions, below issue 3's goal of
-  // 0.98 / 0.95), and the points of correct pairs about 1 m from the cameras have an RMS error
-  // of at most 2 mm (issue 3's goal).
+  // printed; the best of them (ordered; row-overlap epipolar rule, the table-top working volume
+  // up to 0.15 m, the lower-penalty conflict rule) keeps precision >= 0.85 and recall >= 0.95
+  // (where it stands now: a floor against regressions, below issue 3's precision goal of 0.98),
+  // and the points of correct pairs about 1 m from the cameras have an RMS error of at most 2 mm
+  // (issue 3's goal).
   std::vector<synth::RenderedScene> scenes;
   for (std::uint64_t seed = 700; seed < 720; ++seed) {
     scenes.push_back(synth::RenderScene(synth::MakeRandomScene(seed), {}));
@@ -94,8 +96,8 @@ TEST(Perception, MatchersScoredOnRenderedScenes) {
         stereo::MatcherName(matcher), totals.score.precision(), totals.score.recall(),
         totals.score.f1(), rms_mm, totals.points, median_mm, p95_mm);
     if (matcher == stereo::Matcher::kOrdered) {
-      EXPECT_GE(totals.score.precision(), 0.72);
-      EXPECT_GE(totals.score.recall(), 0.92);
+      EXPECT_GE(totals.score.precision(), 0.85);
+      EXPECT_GE(totals.score.recall(), 0.95);
     }
     EXPECT_LE(rms_mm, 2.0);
   }
@@ -114,7 +116,7 @@ TEST(Perception, BlobsAreTheObjects) {
   // Over 20 scenes (ordered matcher): the share of scenes in which every object is exactly one
   // blob whose centre lies in its footprint and no blob lies on no object; height errors; yaw
   // errors of boxes and books (modulo a quarter turn: a rectangle's axes). Floors where it
-  // stands now (>= 60 % of objects one blob, median height error <= 5 mm), far from issue 3's
+  // stands now (>= 65 % of objects one blob, median height error <= 5 mm), far from issue 3's
   // goal: wrong pairs float above the table as spurious blobs.
   int whole_scenes = 0, objects = 0, found = 0, spurious = 0;
   std::vector<double> height_errors, yaw_errors;
@@ -124,8 +126,9 @@ TEST(Perception, BlobsAreTheObjects) {
     const auto right = stereo::ExtractStripes(r.scene.stripes.right, r.scene.ambient->right);
     stereo::MatchOptions options;
     options.epipolar = stereo::EpipolarRule::kRowOverlap;
+    options.conflict = stereo::ConflictRule::kLowerPenalty;
     options.disparity = *stereo::WorkingVolumeDisparity(r.scene.left.P, r.scene.right.P,
-                                                        r.scene.table_z, 0.35, 2.0);
+                                                        r.scene.table_z, 0.15, 1.0);
     const auto matched =
         stereo::MatchSegments(left->segments, right->segments, options, stereo::Matcher::kOrdered);
     std::vector<stereo::SegmentPairIndex> pairs;
@@ -171,7 +174,7 @@ TEST(Perception, BlobsAreTheObjects) {
       "blobs: %d of 20 scenes whole, %d of %d objects one blob, %d spurious blobs; "
       "height error median %.1f mm, box yaw error median %.2f deg\n",
       whole_scenes, found, objects, spurious, 1000 * median(height_errors), median(yaw_errors));
-  EXPECT_GE(found, objects * 6 / 10);
+  EXPECT_GE(found, objects * 65 / 100);
   EXPECT_LE(median(height_errors), 0.005);
 }
 

@@ -103,12 +103,20 @@ int main(int argc, char** argv) {
   std::string matcher_name = "paper";
   std::vector<double> weights;
   std::string epipolar = "endpoints";
+  std::string conflict = "regret";
+  double max_height = 0.15;
   app.add_option("scene", scene_folder, "scene folder (stripe-scene/1)")->required();
   app.add_option("--matcher", matcher_name, "paper | assignment | ordered")->capture_default_str();
   app.add_option("--weights", weights, "alpha for x position, y position, length: a,b,c")
       ->delimiter(',')
       ->expected(3);
   app.add_option("--epipolar", epipolar, "endpoints (the paper's) | overlap")
+      ->capture_default_str();
+  app.add_option("--conflict", conflict,
+                 "the paper matcher's conflicts: regret (the paper's 2x2 rule) | lower")
+      ->capture_default_str();
+  app.add_option("--max-height", max_height,
+                 "working volume: nothing higher above the table than this, metres")
       ->capture_default_str();
   app.add_option("--json", json_out, "write segments, pairs and counts here");
   app.add_option("--ply", ply_out, "write the triangulated points here (ASCII PLY)");
@@ -125,13 +133,22 @@ int main(int argc, char** argv) {
     return tools::BadInput(kTool,
                            "--epipolar must be endpoints or overlap (got '" + epipolar + "')");
   }
+  if (conflict == "lower") {
+    options.conflict = stereo::ConflictRule::kLowerPenalty;
+  } else if (conflict != "regret") {
+    return tools::BadInput(kTool, "--conflict must be regret or lower (got '" + conflict + "')");
+  }
+  if (!(max_height > 0.0 && max_height < 2.0)) {
+    return tools::BadInput(kTool, "--max-height must be in (0, 2) metres");
+  }
   if (auto valid = options.Validate(); !valid) return tools::BadInput(kTool, valid.error().message);
 
   const auto scene = stereo::ReadScene(scene_folder);
   if (!scene) return tools::BadInput(kTool, scene.error().message);
-  // The disparity window of the table-top working volume (the table up to 0.35 m above it).
-  const auto window =
-      stereo::WorkingVolumeDisparity(scene->left.P, scene->right.P, scene->table_z, 0.35, 2.0);
+  // The disparity window of the table-top working volume (the table up to --max-height above
+  // it), widened by 1 px for the segments' sub-pixel error.
+  const auto window = stereo::WorkingVolumeDisparity(scene->left.P, scene->right.P, scene->table_z,
+                                                     max_height, 1.0);
   if (!window) return tools::BadInput(kTool, scene_folder.string() + ": " + window.error().message);
   options.disparity = *window;
 
