@@ -22,11 +22,11 @@ using Matrix34d = Eigen::Matrix<double, 3, 4>;
 using Distortion = std::array<double, 5>;
 
 struct CameraModel {
-  Matrix34d P = Matrix34d::Zero();     // world -> homogeneous pixels
-  std::optional<Eigen::Matrix3d> K;    // intrinsics, when known
-  std::optional<Distortion> dist;      // lens distortion, when known
-  std::optional<Eigen::Matrix3d> R;    // camera_from_world rotation, when known
-  std::optional<Eigen::Vector3d> t;    // camera_from_world translation (metres), when known
+  Matrix34d P = Matrix34d::Zero();   // world -> homogeneous pixels
+  std::optional<Eigen::Matrix3d> K;  // intrinsics, when known
+  std::optional<Distortion> dist;    // lens distortion, when known
+  std::optional<Eigen::Matrix3d> R;  // camera_from_world rotation, when known
+  std::optional<Eigen::Vector3d> t;  // camera_from_world translation (metres), when known
 };
 
 // Checks that P is 12 finite numbers of rank 3 whose left 3x3 block is invertible (a finite

@@ -26,7 +26,7 @@ inline Error Unexpected(std::string message) { return Error{std::move(message)};
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : state_(std::move(value)) {}   // NOLINT: implicit by design
+  Expected(T value) : state_(std::move(value)) {}      // NOLINT: implicit by design
   Expected(Error error) : state_(std::move(error)) {}  // NOLINT: implicit by design
 
   bool has_value() const { return state_.index() == 0; }
@@ -79,10 +79,10 @@ class [[nodiscard]] Expected<void> {
 }  // namespace stereo
 
 // A broken invariant: a bug in the caller or in the library, never bad user input.
-#define HMI_CHECK(condition)                                                          \
-  do {                                                                                \
-    if (!(condition)) {                                                               \
+#define HMI_CHECK(condition)                                                             \
+  do {                                                                                   \
+    if (!(condition)) {                                                                  \
       std::fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #condition); \
-      std::abort();                                                                   \
-    }                                                                                 \
+      std::abort();                                                                      \
+    }                                                                                    \
   } while (false)
