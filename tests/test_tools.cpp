@@ -35,8 +35,12 @@ ToolRun RunTool(const std::string& program, const std::string& args, const fs::p
   const int status = std::system(command.c_str());
   ToolRun run;
   run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = stereo::ReadTextFile(out).has_value() ? *stereo::ReadTextFile(out) : "";
-  run.err = stereo::ReadTextFile(err).has_value() ? *stereo::ReadTextFile(err) : "";
+  auto text = [](const fs::path& file) {
+    auto read = stereo::ReadTextFile(file);
+    return read.has_value() ? *read : std::string();
+  };
+  run.out = text(out);
+  run.err = text(err);
   fs::remove(out);
   fs::remove(err);
   return run;

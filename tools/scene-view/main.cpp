@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/picture.hpp"
 #include "common/tool.hpp"
 #include "stereo/file_io.hpp"
 #include "stereo/scene.hpp"
@@ -20,15 +20,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kTool = "scene-view";
-
-cv::Scalar PairColour(int index) {
-  // Golden-angle hues: neighbouring pairs get clearly different colours.
-  cv::Mat3b hsv(1, 1, cv::Vec3b(static_cast<uchar>((index * 47) % 180), 230, 255));
-  cv::Mat3b bgr;
-  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  const cv::Vec3b c = bgr(0, 0);
-  return {static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])};
-}
 
 void DrawSegment(cv::Mat& canvas, const stereo::TruthSegment& s, int x_offset,
                  const cv::Scalar& colour) {
@@ -44,17 +35,7 @@ void DrawSegment(cv::Mat& canvas, const stereo::TruthSegment& s, int x_offset,
 }
 
 cv::Mat Draw(const stereo::Scene& scene, const stereo::SceneTruth* truth) {
-  cv::Mat left, right, canvas;
-  auto to_bgr = [](const cv::Mat& m, cv::Mat& out) {
-    if (m.channels() == 1) {
-      cv::cvtColor(m, out, cv::COLOR_GRAY2BGR);
-    } else {
-      out = m.clone();
-    }
-  };
-  to_bgr(scene.stripes.left, left);
-  to_bgr(scene.stripes.right, right);
-  cv::hconcat(left, right, canvas);
+  cv::Mat canvas = tools::SideBySide(scene.stripes.left, scene.stripes.right);
   if (truth == nullptr) return canvas;
   const int w = scene.width;
   std::map<int, int> left_pair, right_pair;
@@ -65,11 +46,11 @@ cv::Mat Draw(const stereo::Scene& scene, const stereo::SceneTruth* truth) {
   const cv::Scalar unpaired(90, 90, 90);
   for (const auto& s : truth->segments_left) {
     const auto it = left_pair.find(s.id);
-    DrawSegment(canvas, s, 0, it == left_pair.end() ? unpaired : PairColour(it->second));
+    DrawSegment(canvas, s, 0, it == left_pair.end() ? unpaired : tools::PairColour(it->second));
   }
   for (const auto& s : truth->segments_right) {
     const auto it = right_pair.find(s.id);
-    DrawSegment(canvas, s, w, it == right_pair.end() ? unpaired : PairColour(it->second));
+    DrawSegment(canvas, s, w, it == right_pair.end() ? unpaired : tools::PairColour(it->second));
   }
   for (const auto& spot : truth->laser) {
     if (spot.left)
@@ -130,14 +111,7 @@ int main(int argc, char** argv) {
                 truth->segments_left.size(), truth->segments_right.size(), truth->pairs.size());
   }
   if (!png.empty()) {
-    const cv::Mat canvas = Draw(*scene, truth ? &*truth : nullptr);
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".png", canvas, bytes)) {
-      return tools::BadInput(kTool, png.string() + ": cannot encode the picture");
-    }
-    if (auto written = stereo::WriteFileAtomically(
-            png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-        !written) {
+    if (auto written = tools::WritePng(png, Draw(*scene, truth ? &*truth : nullptr)); !written) {
       return tools::BadInput(kTool, written.error().message);
     }
     std::printf("picture: %s\n", png.string().c_str());

@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "common/picture.hpp"
 #include "common/tool.hpp"
 #include "stereo/file_io.hpp"
 #include "stereo/match.hpp"
@@ -44,27 +44,12 @@ nlohmann::json SegmentsJson(const std::vector<stereo::StripeSegment>& segments) 
   return out;
 }
 
-cv::Scalar Colour(int index) {
-  cv::Mat3b hsv(1, 1, cv::Vec3b(static_cast<uchar>((index * 47) % 180), 230, 255)), bgr;
-  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  return {double(bgr(0, 0)[0]), double(bgr(0, 0)[1]), double(bgr(0, 0)[2])};
-}
-
 // Left and right stripe images side by side; a matched pair in one colour on both sides,
 // unmatched segments grey.
 cv::Mat Overlay(const stereo::Scene& scene, const std::vector<stereo::StripeSegment>& left,
                 const std::vector<stereo::StripeSegment>& right,
                 const std::vector<stereo::SegmentPair>& pairs) {
-  cv::Mat l, r, canvas;
-  cv::cvtColor(scene.stripes.left, l,
-               scene.stripes.left.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2BGRA);
-  cv::cvtColor(scene.stripes.right, r,
-               scene.stripes.right.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2BGRA);
-  if (l.channels() == 4) cv::cvtColor(l, l, cv::COLOR_BGRA2BGR);
-  if (r.channels() == 4) cv::cvtColor(r, r, cv::COLOR_BGRA2BGR);
-  l *= 0.6;
-  r *= 0.6;
-  cv::hconcat(l, r, canvas);
+  cv::Mat canvas = tools::SideBySide(scene.stripes.left, scene.stripes.right, 0.6);
   std::vector<int> left_colour(left.size(), -1), right_colour(right.size(), -1);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     left_colour[pairs[i].left] = static_cast<int>(i);
@@ -77,18 +62,14 @@ cv::Mat Overlay(const stereo::Scene& scene, const std::vector<stereo::StripeSegm
     }
   };
   for (std::size_t i = 0; i < left.size(); ++i) {
-    draw(left[i], 0, left_colour[i] < 0 ? cv::Scalar(110, 110, 110) : Colour(left_colour[i]));
+    draw(left[i], 0,
+         left_colour[i] < 0 ? cv::Scalar(110, 110, 110) : tools::PairColour(left_colour[i]));
   }
   for (std::size_t i = 0; i < right.size(); ++i) {
     draw(right[i], scene.width,
-         right_colour[i] < 0 ? cv::Scalar(110, 110, 110) : Colour(right_colour[i]));
+         right_colour[i] < 0 ? cv::Scalar(110, 110, 110) : tools::PairColour(right_colour[i]));
   }
   return canvas;
-}
-
-stereo::Expected<void> WriteBytes(const fs::path& file, const std::vector<uchar>& bytes) {
-  return stereo::WriteFileAtomically(
-      file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
@@ -254,9 +235,10 @@ int main(int argc, char** argv) {
     }
   }
   if (!overlay_out.empty()) {
-    std::vector<uchar> png;
-    cv::imencode(".png", Overlay(*scene, left->segments, right->segments, matched->pairs), png);
-    if (auto w = WriteBytes(overlay_out, png); !w) return tools::BadInput(kTool, w.error().message);
+    const cv::Mat picture = Overlay(*scene, left->segments, right->segments, matched->pairs);
+    if (auto w = tools::WritePng(overlay_out, picture); !w) {
+      return tools::BadInput(kTool, w.error().message);
+    }
   }
   return tools::kExitOk;
 }
