@@ -9,6 +9,8 @@ hmi_library(stereo
   src/match_ordered.cpp
   src/match_paper.cpp
   src/match_score.cpp
+  src/perception.cpp
+  src/perception_score.cpp
   src/scene.cpp
   src/scene_folder.cpp
   src/segmentation.cpp

@@ -1,0 +1,82 @@
+// The perception frame as one call: stripe extraction in both images, the segment matcher,
+// triangulation of the pairs and the 3D segmentation into blobs, with the time of each stage.
+//
+// It is split in two so that an evaluation can extract once per scene and match many times
+// (weights and matchers change only the second half):
+//
+//   auto stripes = stereo::ExtractScene(scene);                 // both images
+//   auto frame = stereo::RecoverScene(scene, *stripes, options);  // match, 3D, blobs
+//
+// The disparity window is the table-top working volume (the table up to max_height_m above it,
+// widened by disparity_margin_px) unless `use_working_volume` is false, when options.match's own
+// window is used as given (the paper's constant window, for instance).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stereo/expected.hpp"
+#include "stereo/match.hpp"
+#include "stereo/scene.hpp"
+#include "stereo/segmentation.hpp"
+#include "stereo/stripes.hpp"
+#include "stereo/triangulate.hpp"
+
+namespace stereo {
+
+// The match options the pipeline uses by default: the paper's weights, the row-overlap epipolar
+// rule (segments cut short by occlusion in one image keep their partner) and the lower-penalty
+// conflict rule.
+MatchOptions PerceptionMatchOptions();
+
+struct PerceptionOptions {
+  StripeExtractionOptions stripes;
+  Matcher matcher = Matcher::kOrdered;
+  MatchOptions match = PerceptionMatchOptions();
+  bool use_working_volume = true;
+  double max_height_m = 0.15;        // tallest object above the table, metres
+  double disparity_margin_px = 1.0;  // the window widened by this for sub-pixel error
+  bool refine_triangulation = false;
+  SegmentationOptions segmentation;  // table_z is taken from the scene
+  Expected<void> Validate() const;
+};
+
+struct SceneStripes {
+  StripeExtraction left;
+  StripeExtraction right;
+  double extraction_ms = 0.0;  // both images
+};
+
+struct PerceptionTiming {
+  double extraction_ms = 0.0;
+  double matching_ms = 0.0;
+  double triangulation_ms = 0.0;
+  double segmentation_ms = 0.0;
+  double total_ms() const {
+    return extraction_ms + matching_ms + triangulation_ms + segmentation_ms;
+  }
+};
+
+struct Perception {
+  MatchOptions match;  // as used, with the working-volume window filled in
+  MatchResult matched;
+  std::vector<StripePolyline> polylines;  // one per pair with shared rows
+  Segmentation segmentation;
+  PerceptionTiming timing;
+  std::size_t points() const;
+};
+
+// Both images' stripe segments (the ambient image subtracted where the scene has one). Errors
+// name the side ("left: ...").
+Expected<SceneStripes> ExtractScene(const Scene& scene,
+                                    const StripeExtractionOptions& options = {});
+
+// Matching, triangulation and segmentation of extracted stripes. Errors: bad options, a rig the
+// working volume cannot be computed for (not parallel, swapped, camera below the table).
+Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripes,
+                                  const PerceptionOptions& options = {});
+
+// ExtractScene then RecoverScene; timing.extraction_ms filled in.
+Expected<Perception> Perceive(const Scene& scene, const PerceptionOptions& options = {});
+
+}  // namespace stereo

@@ -1,0 +1,64 @@
+// Scoring a whole perception frame against a renderer's truth.json: the pairs (match_score.hpp),
+// the 3D error of the points of correct pairs, and the blobs against the objects.
+//
+// 3D error: for a correct pair, each triangulated row against the triangulation (same two
+// matrices) of the truth segments' x on that row: the error of the recovered geometry, with the
+// renderer's surface as the reference, needing nothing beyond truth.json.
+//
+// Blobs: a blob belongs to the object whose footprint (the rectangle of its size and yaw, grown
+// by footprint_margin_m) holds the blob's centroid; a blob on no object is spurious. An object is
+// found whole when exactly one blob belongs to it and that blob's footprint hull holds no other
+// object's centre (that would be a merge); with no blob it is missed, with several it is split.
+// Errors are those of the blobs of whole objects: centroid (XY distance to the object's centre),
+// height above the table (highest point against size z) and, for boxes and books, yaw modulo a
+// quarter turn (a rectangle's axes are interchangeable). World frame, metres and degrees.
+#pragma once
+
+#include <vector>
+
+#include "stereo/match_score.hpp"
+#include "stereo/perception.hpp"
+#include "stereo/truth.hpp"
+
+namespace stereo {
+
+struct BlobScore {
+  int objects = 0;
+  int whole = 0;
+  int missed = 0;
+  int split = 0;
+  int merged = 0;  // objects whose only blob also covers another object's centre
+  int spurious = 0;
+  int scenes = 0;
+  int scenes_whole = 0;  // every object whole and no spurious blob
+  std::vector<double> centroid_error_m;
+  std::vector<double> height_error_m;
+  std::vector<double> yaw_error_deg;  // boxes and books
+  BlobScore& operator+=(const BlobScore& other);
+};
+
+struct FrameScore {
+  PairScore pairs;
+  double squared_error_3d_m2 = 0.0;  // summed over the points of correct pairs
+  long points_3d = 0;
+  BlobScore blobs;
+  double rms_3d_m() const;
+  FrameScore& operator+=(const FrameScore& other);
+};
+
+struct FrameScoreOptions {
+  MatchScoreOptions match;
+  double footprint_margin_m = 0.0;
+};
+
+FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Perception& frame,
+                      const SceneTruth& truth, const FrameScoreOptions& options = {});
+
+// Just the blobs (objects whole, merges, splits, errors) of one scene.
+BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
+                     double footprint_margin_m = 0.0);
+
+// The median of a list (0 for an empty one).
+double Median(std::vector<double> values);
+
+}  // namespace stereo

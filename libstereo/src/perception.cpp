@@ -1,0 +1,101 @@
+#include "stereo/perception.hpp"
+
+#include <chrono>
+
+namespace stereo {
+namespace {
+
+double MillisecondsSince(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+}  // namespace
+
+MatchOptions PerceptionMatchOptions() {
+  MatchOptions options;
+  options.epipolar = EpipolarRule::kRowOverlap;
+  options.conflict = ConflictRule::kLowerPenalty;
+  return options;
+}
+
+Expected<void> PerceptionOptions::Validate() const {
+  if (auto v = stripes.Validate(); !v) return v.error();
+  if (auto v = match.Validate(); !v) return v.error();
+  if (auto v = segmentation.Validate(); !v) return v.error();
+  if (!(max_height_m > 0.0 && max_height_m < 2.0)) {
+    return Error{"max_height_m must be in (0, 2) metres, got " + std::to_string(max_height_m)};
+  }
+  if (!(disparity_margin_px >= 0.0 && disparity_margin_px < 100.0)) {
+    return Error{"disparity_margin_px must be in [0, 100), got " +
+                 std::to_string(disparity_margin_px)};
+  }
+  return {};
+}
+
+std::size_t Perception::points() const {
+  std::size_t n = 0;
+  for (const auto& p : polylines) n += p.points.size();
+  return n;
+}
+
+Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const cv::Mat no_ambient;
+  auto left =
+      ExtractStripes(scene.stripes.left, scene.ambient ? scene.ambient->left : no_ambient, options);
+  if (!left) return Error{"left: " + left.error().message};
+  auto right = ExtractStripes(scene.stripes.right,
+                              scene.ambient ? scene.ambient->right : no_ambient, options);
+  if (!right) return Error{"right: " + right.error().message};
+  SceneStripes out{std::move(*left), std::move(*right), 0.0};
+  out.extraction_ms = MillisecondsSince(t0);
+  return out;
+}
+
+Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripes,
+                                  const PerceptionOptions& options) {
+  if (auto v = options.Validate(); !v) return v.error();
+  Perception out;
+  out.match = options.match;
+  if (options.use_working_volume) {
+    auto window = WorkingVolumeDisparity(scene.left.P, scene.right.P, scene.table_z,
+                                         options.max_height_m, options.disparity_margin_px);
+    if (!window) return window.error();
+    out.match.disparity = *window;
+  }
+  out.timing.extraction_ms = stripes.extraction_ms;
+
+  const auto t1 = std::chrono::steady_clock::now();
+  auto matched =
+      MatchSegments(stripes.left.segments, stripes.right.segments, out.match, options.matcher);
+  if (!matched) return matched.error();
+  out.matched = std::move(*matched);
+  out.timing.matching_ms = MillisecondsSince(t1);
+
+  const auto t2 = std::chrono::steady_clock::now();
+  std::vector<SegmentPairIndex> indices;
+  indices.reserve(out.matched.pairs.size());
+  for (const auto& p : out.matched.pairs) indices.push_back({p.left, p.right});
+  out.polylines = TriangulatePairs(stripes.left.segments, stripes.right.segments, indices,
+                                   scene.left.P, scene.right.P, options.refine_triangulation);
+  out.timing.triangulation_ms = MillisecondsSince(t2);
+
+  const auto t3 = std::chrono::steady_clock::now();
+  SegmentationOptions segmentation = options.segmentation;
+  segmentation.table_z = scene.table_z;
+  auto blobs = SegmentObjects(out.polylines, segmentation);
+  if (!blobs) return blobs.error();
+  out.segmentation = std::move(*blobs);
+  out.timing.segmentation_ms = MillisecondsSince(t3);
+  return out;
+}
+
+Expected<Perception> Perceive(const Scene& scene, const PerceptionOptions& options) {
+  if (auto v = options.Validate(); !v) return v.error();
+  auto stripes = ExtractScene(scene, options.stripes);
+  if (!stripes) return stripes.error();
+  return RecoverScene(scene, *stripes, options);
+}
+
+}  // namespace stereo

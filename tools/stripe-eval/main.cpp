@@ -1,0 +1,459 @@
+// stripe-eval: the perception pipeline over a dataset of rendered scenes, scored against each
+// scene's truth.json, for one or many matcher configurations.
+//
+//   stripe-eval --dataset /tmp/eval-set --json /tmp/eval.json
+//   stripe-eval --dataset /tmp/eval-set --matcher paper --sweep 0.05 --csv /tmp/sweep.csv
+//   stripe-eval --dataset /tmp/eval-set --shard 0/4 --json part0.json   (one of four nodes)
+//   stripe-eval merge part0.json part1.json part2.json part3.json --json /tmp/eval.json
+//
+// Extraction runs once per scene; each configuration (matcher x weights) then matches,
+// triangulates and segments. Scenes are spread over --jobs threads. A scene that cannot be read
+// is listed under "broken" with its reason and the rest are evaluated. Outputs are written
+// atomically.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "common/progress.hpp"
+#include "common/tool.hpp"
+#include "stereo/file_io.hpp"
+#include "stereo/perception.hpp"
+#include "stereo/perception_score.hpp"
+#include "stereo/scene.hpp"
+#include "stereo/truth.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kTool = "stripe-eval";
+
+struct Config {
+  stereo::Matcher matcher = stereo::Matcher::kOrdered;
+  std::array<double, 3> alpha{0.3, 0.3, 0.4};
+};
+
+// Sums over scenes: everything additive, so that shards merge exactly.
+struct Totals {
+  stereo::PairScore pairs;
+  double squared_error_3d_m2 = 0.0;
+  long points_3d = 0;
+  stereo::BlobScore blobs;
+  std::vector<double> total_ms;  // per scene: matching + triangulation + segmentation
+};
+
+struct SceneOutcome {
+  std::string name;
+  std::string broken;  // reason, or empty
+  double extraction_ms = 0.0;
+  std::vector<stereo::FrameScore> scores;  // one per config
+  std::vector<double> recover_ms;          // one per config
+};
+
+std::vector<fs::path> ListScenes(const fs::path& dataset) {
+  std::vector<fs::path> scenes;
+  if (fs::exists(dataset / "scene.yaml")) return {dataset};
+  for (const auto& entry : fs::directory_iterator(dataset)) {
+    if (entry.is_directory() && entry.path().filename().string().front() != '.' &&
+        fs::exists(entry.path() / "scene.yaml")) {
+      scenes.push_back(entry.path());
+    }
+  }
+  std::sort(scenes.begin(), scenes.end());
+  return scenes;
+}
+
+SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& configs,
+                           const stereo::PerceptionOptions& base, bool score_blobs) {
+  SceneOutcome out;
+  out.name = folder.filename().string();
+  const auto scene = stereo::ReadScene(folder);
+  if (!scene) {
+    out.broken = scene.error().message;
+    return out;
+  }
+  const auto truth = stereo::ReadTruth(folder / "truth.json");
+  if (!truth) {
+    out.broken = truth.error().message;
+    return out;
+  }
+  const auto stripes = stereo::ExtractScene(*scene, base.stripes);
+  if (!stripes) {
+    out.broken = folder.string() + ": " + stripes.error().message;
+    return out;
+  }
+  out.extraction_ms = stripes->extraction_ms;
+  for (const Config& c : configs) {
+    stereo::PerceptionOptions options = base;
+    options.matcher = c.matcher;
+    options.match.alpha = c.alpha;
+    if (!score_blobs) options.segmentation.min_points = 1 << 30;  // no blobs: skip their cost
+    const auto frame = stereo::RecoverScene(*scene, *stripes, options);
+    if (!frame) {
+      out.broken = folder.string() + ": " + frame.error().message;
+      out.scores.clear();
+      return out;
+    }
+    out.scores.push_back(stereo::ScoreFrame(*scene, *stripes, *frame, *truth));
+    out.recover_ms.push_back(frame->timing.matching_ms + frame->timing.triangulation_ms +
+                             frame->timing.segmentation_ms);
+  }
+  return out;
+}
+
+double Round(double v, double unit) { return std::round(v / unit) * unit; }
+
+json BlobsJson(const stereo::BlobScore& b) {
+  return {{"objects", b.objects},
+          {"whole", b.whole},
+          {"missed", b.missed},
+          {"split", b.split},
+          {"merged", b.merged},
+          {"spurious", b.spurious},
+          {"scenes", b.scenes},
+          {"scenes_whole", b.scenes_whole},
+          {"centroid_error_m_median", stereo::Median(b.centroid_error_m)},
+          {"height_error_m_median", stereo::Median(b.height_error_m)},
+          {"yaw_error_deg_median", stereo::Median(b.yaw_error_deg)}};
+}
+
+// One result line of the JSON; "sums" carries what `merge` needs to add shards exactly.
+json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
+  const double rms = t.points_3d > 0 ? std::sqrt(t.squared_error_3d_m2 / double(t.points_3d)) : 0.0;
+  json r = {
+      {"matcher", stereo::MatcherName(c.matcher)},
+      {"weights", {Round(c.alpha[0], 1e-9), Round(c.alpha[1], 1e-9), Round(c.alpha[2], 1e-9)}},
+      {"precision", t.pairs.precision()},
+      {"recall", t.pairs.recall()},
+      {"f1", t.pairs.f1()},
+      {"rms_3d_m", rms},
+      {"time_ms_median", stereo::Median(t.total_ms)},
+      {"sums",
+       {{"predicted", t.pairs.predicted},
+        {"correct", t.pairs.correct},
+        {"truth_pairs", t.pairs.truth_pairs},
+        {"found", t.pairs.found},
+        {"squared_error_3d_m2", t.squared_error_3d_m2},
+        {"points_3d", t.points_3d},
+        {"time_ms", t.total_ms}}}};
+  if (with_blobs) {
+    r["blobs"] = BlobsJson(t.blobs);
+    r["sums"]["blob_errors"] = {{"centroid_m", t.blobs.centroid_error_m},
+                                {"height_m", t.blobs.height_error_m},
+                                {"yaw_deg", t.blobs.yaw_error_deg}};
+  }
+  return r;
+}
+
+std::string Csv(const json& results) {
+  std::ostringstream csv;
+  csv << "matcher,alpha_x,alpha_y,alpha_length,precision,recall,f1,rms_3d_m,time_ms_median\n";
+  for (const auto& r : results) {
+    csv << r["matcher"].get<std::string>() << ',' << r["weights"][0] << ',' << r["weights"][1]
+        << ',' << r["weights"][2] << ',' << r["precision"] << ',' << r["recall"] << ',' << r["f1"]
+        << ',' << r["rms_3d_m"] << ',' << r["time_ms_median"] << '\n';
+  }
+  return csv.str();
+}
+
+int WriteOutputs(const json& out, const fs::path& json_out, const fs::path& csv_out) {
+  if (!json_out.empty()) {
+    if (auto w = stereo::WriteFileAtomically(json_out, out.dump(1) + "\n"); !w) {
+      return tools::BadInput(kTool, w.error().message);
+    }
+  }
+  if (!csv_out.empty()) {
+    if (auto w = stereo::WriteFileAtomically(csv_out, Csv(out["results"])); !w) {
+      return tools::BadInput(kTool, w.error().message);
+    }
+  }
+  return tools::kExitOk;
+}
+
+void PrintSummary(const json& out) {
+  std::printf("%d scenes evaluated, %zu broken\n", out["scenes"].get<int>(), out["broken"].size());
+  for (const auto& b : out["broken"]) {
+    std::printf("  broken: %s: %s\n", b["scene"].get<std::string>().c_str(),
+                b["reason"].get<std::string>().c_str());
+  }
+  // Everything when short; otherwise the best F1 per matcher.
+  std::map<std::string, const json*> best;
+  for (const auto& r : out["results"]) {
+    const auto& m = r["matcher"].get_ref<const std::string&>();
+    if (!best.count(m) || r["f1"].get<double>() > (*best[m])["f1"].get<double>()) best[m] = &r;
+  }
+  const bool all = out["results"].size() <= 12;
+  auto line = [](const json& r) {
+    std::printf("%-10s weights %.2f,%.2f,%.2f  precision %.4f recall %.4f F1 %.4f  3D RMS %.2f mm",
+                r["matcher"].get<std::string>().c_str(), r["weights"][0].get<double>(),
+                r["weights"][1].get<double>(), r["weights"][2].get<double>(),
+                r["precision"].get<double>(), r["recall"].get<double>(), r["f1"].get<double>(),
+                1000 * r["rms_3d_m"].get<double>());
+    if (r.contains("blobs")) {
+      const auto& b = r["blobs"];
+      std::printf(
+          "\n           blobs: %d/%d objects whole (%d missed, %d split, %d merged), %d spurious,"
+          " %d/%d scenes whole; median errors centroid %.1f mm, height %.1f mm, box yaw %.1f deg",
+          b["whole"].get<int>(), b["objects"].get<int>(), b["missed"].get<int>(),
+          b["split"].get<int>(), b["merged"].get<int>(), b["spurious"].get<int>(),
+          b["scenes_whole"].get<int>(), b["scenes"].get<int>(),
+          1000 * b["centroid_error_m_median"].get<double>(),
+          1000 * b["height_error_m_median"].get<double>(), b["yaw_error_deg_median"].get<double>());
+    }
+    std::printf("\n");
+  };
+  if (all) {
+    for (const auto& r : out["results"]) line(r);
+  } else {
+    std::printf("best F1 of %zu configurations per matcher:\n", out["results"].size());
+    for (const auto& [m, r] : best) line(*r);
+  }
+}
+
+std::vector<std::array<double, 3>> Simplex(double step) {
+  const int k = static_cast<int>(std::lround(1.0 / step));
+  std::vector<std::array<double, 3>> out;
+  for (int a = 0; a <= k; ++a) {
+    for (int b = 0; a + b <= k; ++b) {
+      out.push_back({double(a) / k, double(b) / k, double(k - a - b) / k});
+    }
+  }
+  return out;
+}
+
+int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs::path& csv_out) {
+  json merged;
+  std::map<std::string, json> results;  // key: matcher + weights
+  std::vector<std::string> order;
+  int scenes = 0;
+  json broken = json::array();
+  for (const auto& part : parts) {
+    const auto text = stereo::ReadTextFile(part);
+    if (!text) return tools::BadInput(kTool, text.error().message);
+    json j;
+    try {
+      j = json::parse(*text);
+      scenes += j.at("scenes").get<int>();
+      for (const auto& b : j.at("broken")) broken.push_back(b);
+      for (const auto& r : j.at("results")) {
+        const std::string key = r.at("matcher").get<std::string>() + r.at("weights").dump();
+        if (!results.count(key)) {
+          results[key] = r;
+          order.push_back(key);
+          continue;
+        }
+        json& into = results[key]["sums"];
+        const json& from = r.at("sums");
+        for (const char* k : {"predicted", "correct", "truth_pairs", "found", "points_3d"}) {
+          into[k] = into.at(k).get<long>() + from.at(k).get<long>();
+        }
+        into["squared_error_3d_m2"] = into.at("squared_error_3d_m2").get<double>() +
+                                      from.at("squared_error_3d_m2").get<double>();
+        for (const auto& t : from.at("time_ms")) into["time_ms"].push_back(t);
+        if (into.contains("blob_errors") != from.contains("blob_errors")) {
+          return tools::BadInput(kTool, part.string() + ": blobs scored in some parts only");
+        }
+        if (from.contains("blob_errors")) {
+          for (const char* k : {"centroid_m", "height_m", "yaw_deg"}) {
+            for (const auto& e : from["blob_errors"].at(k)) into["blob_errors"][k].push_back(e);
+          }
+          json& b = results[key]["blobs"];
+          for (const char* k : {"objects", "whole", "missed", "split", "merged", "spurious",
+                                "scenes", "scenes_whole"}) {
+            b[k] = b.at(k).get<int>() + r.at("blobs").at(k).get<int>();
+          }
+        }
+      }
+    } catch (const json::exception& e) {
+      return tools::BadInput(kTool, part.string() + ": not a stripe-eval result: " + e.what());
+    }
+  }
+  json out_results = json::array();
+  for (const auto& key : order) {
+    json r = results[key];
+    const json& s = r["sums"];
+    stereo::PairScore p;
+    p.predicted = s["predicted"].get<int>();
+    p.correct = s["correct"].get<int>();
+    p.truth_pairs = s["truth_pairs"].get<int>();
+    p.found = s["found"].get<int>();
+    r["precision"] = p.precision();
+    r["recall"] = p.recall();
+    r["f1"] = p.f1();
+    const long n = s["points_3d"].get<long>();
+    r["rms_3d_m"] = n > 0 ? std::sqrt(s["squared_error_3d_m2"].get<double>() / double(n)) : 0.0;
+    r["time_ms_median"] = stereo::Median(s["time_ms"].get<std::vector<double>>());
+    if (s.contains("blob_errors")) {
+      r["blobs"]["centroid_error_m_median"] =
+          stereo::Median(s["blob_errors"]["centroid_m"].get<std::vector<double>>());
+      r["blobs"]["height_error_m_median"] =
+          stereo::Median(s["blob_errors"]["height_m"].get<std::vector<double>>());
+      r["blobs"]["yaw_error_deg_median"] =
+          stereo::Median(s["blob_errors"]["yaw_deg"].get<std::vector<double>>());
+    }
+    out_results.push_back(r);
+  }
+  merged = {{"scenes", scenes}, {"results", out_results}, {"broken", broken}};
+  PrintSummary(merged);
+  return WriteOutputs(merged, json_out, csv_out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Runs the perception pipeline over a dataset and scores it against truth.json.\n"
+      "  e.g. stripe-eval --dataset /tmp/eval-set --json /tmp/eval.json",
+      kTool};
+  app.require_subcommand(0, 1);
+  fs::path dataset, json_out, csv_out;
+  std::vector<std::string> matcher_names;
+  std::vector<double> weights;
+  double sweep = 0.0;
+  std::string shard;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool blobs_flag = false, no_blobs = false, quiet = false;
+  double max_height = 0.15;
+  app.add_option("--dataset", dataset, "a dataset folder (scene folders inside) or one scene");
+  app.add_option("--matcher", matcher_names, "paper | assignment | ordered (repeat; default all)");
+  app.add_option("--weights", weights, "alpha for x position, y position, length: a,b,c")
+      ->delimiter(',')
+      ->expected(3);
+  app.add_option("--sweep", sweep, "every weight triple on the simplex at this step (e.g. 0.05)");
+  app.add_option("--shard", shard, "i/N: only scenes i, i+N, i+2N, ... (0 <= i < N)");
+  app.add_option("--jobs", jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
+  app.add_option("--max-height", max_height, "working volume height above the table, metres")
+      ->capture_default_str();
+  app.add_flag("--blobs", blobs_flag, "score blobs even in a sweep");
+  app.add_flag("--no-blobs", no_blobs, "do not segment or score blobs");
+  app.add_flag("--quiet", quiet, "no progress bar");
+  app.add_option("--json", json_out, "write the results here");
+  app.add_option("--csv", csv_out, "write one line per configuration here");
+  auto* merge = app.add_subcommand("merge", "adds up the JSON of shards into one result");
+  std::vector<fs::path> parts;
+  fs::path merge_json, merge_csv;
+  merge->add_option("parts", parts, "shard results (stripe-eval --shard ... --json)")->required();
+  merge->add_option("--json", merge_json, "write the merged results here")->required();
+  merge->add_option("--csv", merge_csv, "write one line per configuration here");
+  if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
+  if (*merge) return Merge(parts, merge_json, merge_csv);
+
+  if (dataset.empty()) return tools::BadInput(kTool, "--dataset is required (see --help)");
+  if (!fs::is_directory(dataset)) {
+    return tools::BadInput(kTool, "--dataset " + dataset.string() + ": not a folder");
+  }
+  int shard_index = 0, shard_count = 1;
+  if (!shard.empty()) {
+    char slash = 0;
+    std::istringstream in(shard);
+    if (!(in >> shard_index >> slash >> shard_count) || slash != '/' || !in.eof() ||
+        shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+      return tools::BadInput(kTool, "--shard must be i/N with 0 <= i < N (got '" + shard + "')");
+    }
+  }
+  std::vector<stereo::Matcher> matchers;
+  if (matcher_names.empty()) matcher_names = {"paper", "assignment", "ordered"};
+  for (const auto& name : matcher_names) {
+    const auto m = stereo::ParseMatcher(name);
+    if (!m) return tools::BadInput(kTool, "--matcher: " + m.error().message);
+    matchers.push_back(*m);
+  }
+  std::vector<std::array<double, 3>> alphas;
+  if (sweep != 0.0) {
+    if (!weights.empty()) return tools::BadInput(kTool, "--weights and --sweep exclude each other");
+    const double k = 1.0 / sweep;
+    if (!(sweep > 0.0 && sweep <= 0.5) || std::abs(k - std::round(k)) > 1e-6) {
+      return tools::BadInput(
+          kTool, "--sweep must divide 1 (0.05, 0.1, 0.25, ...), got " + std::to_string(sweep));
+    }
+    alphas = Simplex(sweep);
+  } else if (!weights.empty()) {
+    alphas = {{weights[0], weights[1], weights[2]}};
+  } else {
+    alphas = {{0.3, 0.3, 0.4}};
+  }
+  std::vector<Config> configs;
+  for (const auto m : matchers) {
+    for (const auto& a : alphas) configs.push_back({m, a});
+  }
+  stereo::PerceptionOptions base;
+  base.max_height_m = max_height;
+  for (const Config& c : configs) {
+    stereo::MatchOptions check = base.match;
+    check.alpha = c.alpha;
+    if (auto v = check.Validate(); !v)
+      return tools::BadInput(kTool, "--weights: " + v.error().message);
+  }
+  if (auto v = base.Validate(); !v) return tools::BadInput(kTool, v.error().message);
+  const bool score_blobs = !no_blobs && (blobs_flag || sweep == 0.0);
+
+  std::vector<fs::path> scenes;
+  try {
+    for (std::size_t i = 0; const auto& s : ListScenes(dataset)) {
+      if (static_cast<int>(i++ % shard_count) == shard_index) scenes.push_back(s);
+    }
+  } catch (const fs::filesystem_error& e) {
+    return tools::BadInput(kTool, "--dataset " + dataset.string() + ": " + e.what());
+  }
+  if (scenes.empty()) {
+    return tools::BadInput(kTool, "--dataset " + dataset.string() +
+                                      ": no scene folders (with scene.yaml) in this shard");
+  }
+
+  std::vector<SceneOutcome> outcomes(scenes.size());
+  std::atomic<std::size_t> next{0};
+  tools::Progress progress("scenes", static_cast<int>(scenes.size()), !quiet);
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < scenes.size();) {
+      outcomes[i] = EvaluateScene(scenes[i], configs, base, score_blobs);
+      progress.Advance();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(jobs, int(scenes.size())); ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  progress.Finish();
+
+  std::vector<Totals> totals(configs.size());
+  json broken = json::array();
+  int evaluated = 0;
+  std::vector<double> extraction_ms;
+  for (const auto& o : outcomes) {
+    if (!o.broken.empty()) {
+      broken.push_back({{"scene", o.name}, {"reason", o.broken}});
+      continue;
+    }
+    ++evaluated;
+    extraction_ms.push_back(o.extraction_ms);
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+      const auto& s = o.scores[c];
+      totals[c].pairs += s.pairs;
+      totals[c].squared_error_3d_m2 += s.squared_error_3d_m2;
+      totals[c].points_3d += s.points_3d;
+      totals[c].blobs += s.blobs;
+      totals[c].total_ms.push_back(o.recover_ms[c]);
+    }
+  }
+  json results = json::array();
+  for (std::size_t c = 0; c < configs.size(); ++c) {
+    results.push_back(ResultJson(configs[c], totals[c], score_blobs));
+  }
+  json out = {{"scenes", evaluated},
+              {"dataset", dataset.string()},
+              {"shard", shard.empty() ? "0/1" : shard},
+              {"extraction_ms_median", stereo::Median(extraction_ms)},
+              {"results", results},
+              {"broken", broken}};
+  PrintSummary(out);
+  if (const int code = WriteOutputs(out, json_out, csv_out); code != tools::kExitOk) return code;
+  return evaluated > 0 ? tools::kExitOk : tools::kExitBadInput;
+}
