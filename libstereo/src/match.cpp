@@ -86,6 +86,23 @@ Expected<void> MatchOptions::Validate() const {
     return Unexpected("MatchOptions.disparity: max (" + Number(disparity.max.constant_px) +
                       " px) must exceed min (" + Number(disparity.min.constant_px) + " px)");
   }
+  if (support.enabled) {
+    if (!FiniteBound(support.plane)) {
+      return Unexpected("MatchOptions.support.plane: a coefficient is not finite");
+    }
+    if (!std::isfinite(support.tolerance_px) || !(support.tolerance_px > 0.0)) {
+      return Unexpected("MatchOptions.support.tolerance_px = " + Number(support.tolerance_px) +
+                        ": must be a finite number > 0");
+    }
+    if (!(support.min_fraction > 0.0 && support.min_fraction <= 1.0)) {
+      return Unexpected("MatchOptions.support.min_fraction = " + Number(support.min_fraction) +
+                        ": must be in (0, 1]");
+    }
+    if (support.min_rows < 1) {
+      return Unexpected("MatchOptions.support.min_rows = " + std::to_string(support.min_rows) +
+                        ": must be >= 1");
+    }
+  }
   if (ordered_row_step < 1) {
     return Unexpected("MatchOptions.ordered_row_step = " + std::to_string(ordered_row_step) +
                       ": must be >= 1");
@@ -147,6 +164,17 @@ Expected<MatchResult> MatchSegments(std::span<const StripeSegment> left,
                           " pairs meets the epipolar and disparity constraints";
     return result;
   }
+  std::vector<SegmentPair> on_support;
+  if (options.support.enabled) {
+    on_support = match_internal::SupportPlanePairs(*left_summary, *right_summary, candidates.pairs,
+                                                   options.support);
+    result.counts.on_support = static_cast<int>(on_support.size());
+    std::vector<char> left_used(left.size(), 0), right_used(right.size(), 0);
+    for (const SegmentPair& p : on_support) left_used[p.left] = right_used[p.right] = 1;
+    std::erase_if(candidates.pairs, [&](const SegmentPair& c) {
+      return left_used[c.left] != 0 || right_used[c.right] != 0;
+    });
+  }
   switch (matcher) {
     case Matcher::kPaper:
       result.pairs = AdjustToOneToOne(candidates.pairs, options.conflict);
@@ -158,8 +186,13 @@ Expected<MatchResult> MatchSegments(std::span<const StripeSegment> left,
     case Matcher::kOrdered:
       result.pairs = match_internal::OrderedMatch(*left_summary, *right_summary, candidates.pairs,
                                                   options.no_match_gate, options.ordered_row_step,
+                                                  options.uniqueness,
                                                   &result.counts.components);
       break;
+  }
+  if (!on_support.empty()) {
+    result.pairs.insert(result.pairs.end(), on_support.begin(), on_support.end());
+    result.pairs = match_internal::SortedByLeft(std::move(result.pairs));
   }
   if (result.pairs.empty()) {
     result.empty_reason =

@@ -267,8 +267,17 @@ CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const Se
       RawCandidate c;
       c.left = static_cast<int>(i);
       c.right = j;
-      c.p[0] = std::abs(s.x_position - t.x_position);
-      c.p[1] = std::abs(s.y_position - t.y_position);
+      if (options.penalties == PenaltyRule::kPaper) {
+        c.p[0] = std::abs(s.x_position - t.x_position);
+        c.p[1] = std::abs(s.y_position - t.y_position);
+      } else {
+        const int lo = std::max(s.y_first, t.y_first);
+        const int hi = std::min(s.y_last, t.y_last);
+        const int y = (lo + hi) / 2;
+        const double x = s.XAt(y);
+        c.p[0] = std::abs(x - t.XAt(y) - options.disparity.min.At(x, y));
+        c.p[1] = std::min(s.rows, t.rows) - std::max(0, hi - lo + 1);
+      }
       c.p[2] = std::abs(s.rows - t.rows);
       for (int l = 0; l < 3; ++l) max_p[l] = std::max(max_p[l], c.p[l]);
       raw.push_back(c);

@@ -9,9 +9,11 @@
 //   disparity(x, y) = f B (r . p) / (h - C_z),
 // affine in (x, y).
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "match_internal.hpp"
 #include "stereo/match.hpp"
 
 namespace stereo {
@@ -132,3 +134,65 @@ Expected<DisparityWindow> WorkingVolumeDisparity(const Matrix34d& P_left, const 
 }
 
 }  // namespace stereo
+
+namespace stereo::match_internal {
+
+bool RowsFree(std::span<const std::pair<int, int>> used, int lo, int hi) {
+  const int allowed = std::min(kRowsSharedAtJoin, (hi - lo) / 4);
+  for (const auto& [a, b] : used) {
+    if (std::min(hi, b) - std::max(lo, a) + 1 > allowed) return false;
+  }
+  return true;
+}
+
+std::vector<SegmentPair> SupportPlanePairs(std::span<const SegmentSummary> left,
+                                           std::span<const SegmentSummary> right,
+                                           std::span<const SegmentPair> candidates,
+                                           const SupportPlane& support) {
+  struct OnPlane {
+    int candidate;
+    int rows;  // shared rows within the tolerance
+    int lo;
+    int hi;
+  };
+  std::vector<OnPlane> found;
+  const DisparityBound& plane = support.plane;
+  for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
+    const SegmentSummary& s = left[candidates[k].left];
+    const SegmentSummary& t = right[candidates[k].right];
+    const int lo = std::max(s.y_first, t.y_first);
+    const int hi = std::min(s.y_last, t.y_last);
+    const int shared = hi - lo + 1;
+    if (shared < support.min_rows) continue;
+    const int needed = static_cast<int>(std::ceil(support.min_fraction * shared));
+    int on = 0;
+    for (int y = lo; y <= hi; ++y) {
+      const double x = s.XAt(y);
+      on += std::abs(x - t.XAt(y) - plane.At(x, y)) <= support.tolerance_px ? 1 : 0;
+      if (on + (hi - y) < needed) break;  // cannot reach the fraction any more
+    }
+    if (on >= needed) found.push_back({k, on, lo, hi});
+  }
+  std::sort(found.begin(), found.end(), [&](const OnPlane& a, const OnPlane& b) {
+    if (a.rows != b.rows) return a.rows > b.rows;
+    if (candidates[a.candidate].penalty != candidates[b.candidate].penalty) {
+      return candidates[a.candidate].penalty < candidates[b.candidate].penalty;
+    }
+    return a.candidate < b.candidate;
+  });
+  std::vector<std::vector<std::pair<int, int>>> left_rows(left.size()), right_rows(right.size());
+  auto free = [](const std::vector<std::pair<int, int>>& used, int lo, int hi) {
+    return RowsFree(used, lo, hi);
+  };
+  std::vector<SegmentPair> pairs;
+  for (const OnPlane& o : found) {
+    const SegmentPair& c = candidates[o.candidate];
+    if (!free(left_rows[c.left], o.lo, o.hi) || !free(right_rows[c.right], o.lo, o.hi)) continue;
+    left_rows[c.left].push_back({o.lo, o.hi});
+    right_rows[c.right].push_back({o.lo, o.hi});
+    pairs.push_back(c);
+  }
+  return pairs;
+}
+
+}  // namespace stereo::match_internal

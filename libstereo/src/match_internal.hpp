@@ -43,11 +43,25 @@ CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const Se
 std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
                                       std::span<const SegmentSummary> right,
                                       std::span<const SegmentPair> candidates, double no_match_gate,
-                                      int row_step, int* bands);
+                                      int row_step, Uniqueness uniqueness, int* bands);
 
 // OptimalAssignment, also giving the number of connected components it solved.
 std::vector<SegmentPair> AssignByComponents(std::span<const SegmentPair> candidates,
                                             double no_match_gate, int* components);
+
+// Uniqueness::kRow: whether rows lo..hi of a segment are free of the row ranges `used` by its
+// pairs so far. Two pieces of one broken stripe may share the row where they meet (linking
+// leaves the gap row to both), so an overlap of up to kRowsSharedAtJoin rows, and at most a
+// quarter of lo..hi, is allowed.
+inline constexpr int kRowsSharedAtJoin = 2;
+bool RowsFree(std::span<const std::pair<int, int>> used, int lo, int hi);
+
+// The support-plane stage (MatchOptions::support): the candidates that follow the plane, taken
+// by most rows on it with at most one partner per segment on each row.
+std::vector<SegmentPair> SupportPlanePairs(std::span<const SegmentSummary> left,
+                                           std::span<const SegmentSummary> right,
+                                           std::span<const SegmentPair> candidates,
+                                           const SupportPlane& support);
 
 // `pairs` sorted by left index, then right index.
 std::vector<SegmentPair> SortedByLeft(std::vector<SegmentPair> pairs);

@@ -198,7 +198,7 @@ class BandVoter {
 std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
                                       std::span<const SegmentSummary> right,
                                       std::span<const SegmentPair> candidates, double no_match_gate,
-                                      int row_step, int* bands) {
+                                      int row_step, Uniqueness uniqueness, int* bands) {
   HMI_CHECK(row_step >= 1);
   const int S = static_cast<int>(left.size());
   std::vector<Live> live;
@@ -249,13 +249,31 @@ std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
     }
     return a < c;
   });
-  std::vector<char> left_taken(left.size(), 0), right_taken(right.size(), 0);
   std::vector<SegmentPair> pairs;
-  for (const int k : voted) {
-    const SegmentPair& c = candidates[k];
-    if (left_taken[c.left] || right_taken[c.right]) continue;
-    left_taken[c.left] = right_taken[c.right] = 1;
-    pairs.push_back(c);
+  if (uniqueness == Uniqueness::kSegment) {
+    std::vector<char> left_taken(left.size(), 0), right_taken(right.size(), 0);
+    for (const int k : voted) {
+      const SegmentPair& c = candidates[k];
+      if (left_taken[c.left] || right_taken[c.right]) continue;
+      left_taken[c.left] = right_taken[c.right] = 1;
+      pairs.push_back(c);
+    }
+  } else {
+    // The rows each segment has given to a pair so far: a pair is taken only if its shared rows
+    // are still free in both of its segments.
+    std::vector<std::vector<std::pair<int, int>>> left_rows(left.size()), right_rows(right.size());
+    auto free = [](const std::vector<std::pair<int, int>>& used, int lo, int hi) {
+      return RowsFree(used, lo, hi);
+    };
+    for (const int k : voted) {
+      const SegmentPair& c = candidates[k];
+      const int lo = std::max(left[c.left].y_first, right[c.right].y_first);
+      const int hi = std::min(left[c.left].y_last, right[c.right].y_last);
+      if (!free(left_rows[c.left], lo, hi) || !free(right_rows[c.right], lo, hi)) continue;
+      left_rows[c.left].push_back({lo, hi});
+      right_rows[c.right].push_back({lo, hi});
+      pairs.push_back(c);
+    }
   }
   return SortedByLeft(std::move(pairs));
 }

@@ -1,5 +1,6 @@
 #include "stereo/match_score.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -78,6 +79,103 @@ PairScore ScorePairs(std::span<const PredictedPair> predicted, std::span<const i
     score.found += found.count({l, r}) != 0 ? 1 : 0;
   }
   return score;
+}
+
+namespace {
+
+// Truth crossings by row, sorted by x: (x, id).
+using RowIndex = std::map<int, std::vector<std::pair<double, int>>>;
+
+RowIndex IndexRows(std::span<const TruthSegment> truth) {
+  RowIndex rows;
+  for (const TruthSegment& t : truth) {
+    for (std::size_t i = 0; i < t.x.size(); ++i) {
+      rows[t.y_first + static_cast<int>(i)].push_back({t.x[i], t.id});
+    }
+  }
+  for (auto& [y, crossings] : rows) std::sort(crossings.begin(), crossings.end());
+  return rows;
+}
+
+// The truth segment crossing row y nearest to x within the tolerance, or -1.
+int TruthAt(const RowIndex& rows, int y, double x, double tolerance) {
+  const auto it = rows.find(y);
+  if (it == rows.end()) return -1;
+  const auto& c = it->second;
+  auto at = std::lower_bound(c.begin(), c.end(), std::pair<double, int>{x, -1});
+  int id = -1;
+  double best = tolerance;
+  for (auto k = at; k != c.end() && k->first - x <= best; ++k) {
+    if (k->first - x <= best) best = k->first - x, id = k->second;
+  }
+  for (auto k = at; k != c.begin();) {
+    --k;
+    if (x - k->first > best) break;
+    if (x - k->first < best || id < 0) best = x - k->first, id = k->second;
+  }
+  return id;
+}
+
+// For each truth id, the rows on which some extracted segment lies on it.
+std::unordered_map<int, std::set<int>> RowsSeen(std::span<const StripeSegment> extracted,
+                                                const RowIndex& rows, double tolerance) {
+  std::unordered_map<int, std::set<int>> seen;
+  for (const StripeSegment& s : extracted) {
+    for (int i = 0; i < s.length(); ++i) {
+      const int id = TruthAt(rows, s.y_first + i, s.x[i], tolerance);
+      if (id >= 0) seen[id].insert(s.y_first + i);
+    }
+  }
+  return seen;
+}
+
+}  // namespace
+
+PointScore ScorePoints(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                       std::span<const PredictedPair> predicted, const SceneTruth& truth,
+                       const MatchScoreOptions& options) {
+  std::set<std::pair<int, int>> true_pairs;
+  for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
+  const RowIndex left_rows = IndexRows(truth.segments_left);
+  const RowIndex right_rows = IndexRows(truth.segments_right);
+
+  PointScore score;
+  std::map<std::pair<int, int>, std::set<int>> found;  // true pair -> rows recovered
+  for (const PredictedPair& p : predicted) {
+    const StripeSegment& s = left[p.left];
+    const StripeSegment& t = right[p.right];
+    const int lo = std::max(s.y_first, t.y_first);
+    const int hi = std::min(s.y_first + s.length(), t.y_first + t.length()) - 1;
+    for (int y = lo; y <= hi; ++y) {
+      ++score.predicted;
+      const int l = TruthAt(left_rows, y, s.x[y - s.y_first], options.tolerance_px);
+      const int r = TruthAt(right_rows, y, t.x[y - t.y_first], options.tolerance_px);
+      if (l < 0 || r < 0 || true_pairs.count({l, r}) == 0) continue;
+      ++score.correct;
+      found[{l, r}].insert(y);
+    }
+  }
+  const auto left_seen = RowsSeen(left, left_rows, options.tolerance_px);
+  const auto right_seen = RowsSeen(right, right_rows, options.tolerance_px);
+  for (const auto& pair : true_pairs) {
+    const auto sl = left_seen.find(pair.first), sr = right_seen.find(pair.second);
+    if (sl == left_seen.end() || sr == right_seen.end()) continue;
+    const auto f = found.find(pair);
+    for (const int y : sl->second) {
+      if (sr->second.count(y) == 0) continue;
+      ++score.findable;
+      score.found += f != found.end() && f->second.count(y) != 0 ? 1 : 0;
+    }
+  }
+  return score;
+}
+
+PointScore& PointScore::operator+=(const PointScore& other) {
+  predicted += other.predicted;
+  correct += other.correct;
+  findable += other.findable;
+  found += other.found;
+  return *this;
 }
 
 }  // namespace stereo

@@ -64,6 +64,12 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
     if (!window) return window.error();
     out.match.disparity = *window;
   }
+  if (options.table_first) {
+    auto plane = PlaneDisparity(scene.left.P, scene.right.P, scene.table_z);
+    if (!plane) return plane.error();
+    out.match.support.enabled = true;
+    out.match.support.plane = *plane;
+  }
   out.timing.extraction_ms = stripes.extraction_ms;
 
   const auto t1 = std::chrono::steady_clock::now();

@@ -64,6 +64,7 @@ double FrameScore::rms_3d_m() const {
 
 FrameScore& FrameScore::operator+=(const FrameScore& other) {
   pairs += other.pairs;
+  points += other.points;
   squared_error_3d_m2 += other.squared_error_3d_m2;
   points_3d += other.points_3d;
   blobs += other.blobs;
@@ -139,6 +140,8 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
   predicted.reserve(frame.matched.pairs.size());
   for (const auto& p : frame.matched.pairs) predicted.push_back({p.left, p.right});
   score.pairs = ScorePairs(predicted, lf, rf, truth, options.match);
+  score.points = ScorePoints(stripes.left.segments, stripes.right.segments, predicted, truth,
+                             options.match);
 
   std::set<std::pair<int, int>> true_pairs;
   for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
@@ -148,13 +151,22 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
   }
   for (const StripePolyline& poly : frame.polylines) {
     const int tl = lf[poly.left], tr = rf[poly.right];
-    if (true_pairs.count({tl, tr}) == 0) continue;
+    if (tl < 0 || tr < 0) continue;
     const TruthSegment& l = *by_id.at(tl);
     const TruthSegment& r = *by_id.at(tr);
+    // Rows where the two followed truth segments are one stripe on one surface: the same
+    // stripe and object (a true pair, or two pieces of one that extraction joined).
+    if (true_pairs.count({tl, tr}) == 0 && (l.stripe != r.stripe || l.object != r.object)) continue;
     for (std::size_t i = 0; i < poly.points.size(); ++i) {
       const int y = poly.y_first + static_cast<int>(i);
       const int il = y - l.y_first, ir = y - r.y_first;
       if (il < 0 || ir < 0 || il >= int(l.x.size()) || ir >= int(r.x.size())) continue;
+      const StripeSegment& sl = stripes.left.segments[poly.left];
+      const StripeSegment& sr = stripes.right.segments[poly.right];
+      if (std::abs(sl.x[y - sl.y_first] - l.x[il]) > options.match.tolerance_px ||
+          std::abs(sr.x[y - sr.y_first] - r.x[ir]) > options.match.tolerance_px) {
+        continue;  // this row's left or right point lies on another truth segment
+      }
       const auto reference =
           TriangulatePoint(scene.left.P, {l.x[il], double(y)}, scene.right.P, {r.x[ir], double(y)});
       if (!reference) continue;

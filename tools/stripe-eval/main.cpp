@@ -45,6 +45,7 @@ struct Config {
 // Sums over scenes: everything additive, so that shards merge exactly.
 struct Totals {
   stereo::PairScore pairs;
+  stereo::PointScore points;
   double squared_error_3d_m2 = 0.0;
   long points_3d = 0;
   stereo::BlobScore blobs;
@@ -135,6 +136,8 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
       {"precision", t.pairs.precision()},
       {"recall", t.pairs.recall()},
       {"f1", t.pairs.f1()},
+      {"points", json::object({{"precision", t.points.precision()},
+                               {"recall", t.points.recall()}})},
       {"rms_3d_m", rms},
       {"time_ms_median", stereo::Median(t.total_ms)},
       {"sums",
@@ -142,6 +145,8 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
         {"correct", t.pairs.correct},
         {"truth_pairs", t.pairs.truth_pairs},
         {"found", t.pairs.found},
+        {"points", json::array({t.points.predicted, t.points.correct, t.points.findable,
+                                t.points.found})},
         {"squared_error_3d_m2", t.squared_error_3d_m2},
         {"points_3d", t.points_3d},
         {"time_ms", t.total_ms}}}};
@@ -193,11 +198,13 @@ void PrintSummary(const json& out) {
   }
   const bool all = out["results"].size() <= 12;
   auto line = [](const json& r) {
-    std::printf("%-10s weights %.2f,%.2f,%.2f  precision %.4f recall %.4f F1 %.4f  3D RMS %.2f mm",
-                r["matcher"].get<std::string>().c_str(), r["weights"][0].get<double>(),
-                r["weights"][1].get<double>(), r["weights"][2].get<double>(),
-                r["precision"].get<double>(), r["recall"].get<double>(), r["f1"].get<double>(),
-                1000 * r["rms_3d_m"].get<double>());
+    std::printf(
+        "%-10s weights %.2f,%.2f,%.2f  precision %.4f recall %.4f F1 %.4f  3D RMS %.2f mm"
+        "  (points: %.4f / %.4f)",
+        r["matcher"].get<std::string>().c_str(), r["weights"][0].get<double>(),
+        r["weights"][1].get<double>(), r["weights"][2].get<double>(), r["precision"].get<double>(),
+        r["recall"].get<double>(), r["f1"].get<double>(), 1000 * r["rms_3d_m"].get<double>(),
+        r["points"]["precision"].get<double>(), r["points"]["recall"].get<double>());
     if (r.contains("blobs")) {
       const auto& b = r["blobs"];
       std::printf(
@@ -256,6 +263,9 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
         for (const char* k : {"predicted", "correct", "truth_pairs", "found", "points_3d"}) {
           into[k] = into.at(k).get<long>() + from.at(k).get<long>();
         }
+        for (int k = 0; k < 4; ++k) {
+          into["points"][k] = into.at("points").at(k).get<long>() + from.at("points").at(k).get<long>();
+        }
         into["squared_error_3d_m2"] = into.at("squared_error_3d_m2").get<double>() +
                                       from.at("squared_error_3d_m2").get<double>();
         for (const auto& t : from.at("time_ms")) into["time_ms"].push_back(t);
@@ -289,6 +299,9 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
     r["precision"] = p.precision();
     r["recall"] = p.recall();
     r["f1"] = p.f1();
+    const auto& f = s["points"];
+    stereo::PointScore q{f[0].get<long>(), f[1].get<long>(), f[2].get<long>(), f[3].get<long>()};
+    r["points"] = json::object({{"precision", q.precision()}, {"recall", q.recall()}});
     const long n = s["points_3d"].get<long>();
     r["rms_3d_m"] = n > 0 ? std::sqrt(s["squared_error_3d_m2"].get<double>() / double(n)) : 0.0;
     r["time_ms_median"] = stereo::Median(s["time_ms"].get<std::vector<double>>());
@@ -323,6 +336,20 @@ int main(int argc, char** argv) {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool blobs_flag = false, no_blobs = false, quiet = false;
   double max_height = 0.15;
+  std::string penalties = "paper", uniqueness = "segment";
+  app.add_option("--penalties", penalties, "paper | shared (see stereo/match.hpp)")
+      ->capture_default_str();
+  app.add_option("--uniqueness", uniqueness, "ordered matcher: segment | row")
+      ->capture_default_str();
+  stereo::StripeExtractionOptions extraction;
+  app.add_option("--noise-k", extraction.noise_k, "extraction threshold, noise sigmas")
+      ->capture_default_str();
+  app.add_option("--max-gap-rows", extraction.max_gap_rows, "rows a segment may miss")
+      ->capture_default_str();
+  app.add_option("--strong-factor", extraction.strong_factor, "hysteresis: a kept segment's peak")
+      ->capture_default_str();
+  app.add_option("--min-length", extraction.min_length, "shortest segment kept, rows")
+      ->capture_default_str();
   app.add_option("--dataset", dataset, "a dataset folder (scene folders inside) or one scene");
   app.add_option("--matcher", matcher_names, "paper | assignment | ordered (repeat; default all)");
   app.add_option("--weights", weights, "alpha for x position, y position, length: a,b,c")
@@ -331,8 +358,13 @@ int main(int argc, char** argv) {
   app.add_option("--sweep", sweep, "every weight triple on the simplex at this step (e.g. 0.05)");
   app.add_option("--shard", shard, "i/N: only scenes i, i+N, i+2N, ... (0 <= i < N)");
   app.add_option("--jobs", jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
+  double margin = 1.0;
+  app.add_option("--disparity-margin", margin, "the working volume's window widened by this, px")
+      ->capture_default_str();
   app.add_option("--max-height", max_height, "working volume height above the table, metres")
       ->capture_default_str();
+  bool no_table_first = false;
+  app.add_flag("--no-table-first", no_table_first, "no table-plane stage before the matcher");
   app.add_flag("--blobs", blobs_flag, "score blobs even in a sweep");
   app.add_flag("--no-blobs", no_blobs, "do not segment or score blobs");
   app.add_flag("--quiet", quiet, "no progress bar");
@@ -387,6 +419,20 @@ int main(int argc, char** argv) {
   }
   stereo::PerceptionOptions base;
   base.max_height_m = max_height;
+  base.disparity_margin_px = margin;
+  base.stripes = extraction;
+  base.table_first = !no_table_first;
+  if (penalties == "shared") {
+    base.match.penalties = stereo::PenaltyRule::kSharedRows;
+  } else if (penalties != "paper") {
+    return tools::BadInput(kTool, "--penalties must be paper or shared (got '" + penalties + "')");
+  }
+  if (uniqueness == "row") {
+    base.match.uniqueness = stereo::Uniqueness::kRow;
+  } else if (uniqueness != "segment") {
+    return tools::BadInput(kTool,
+                           "--uniqueness must be segment or row (got '" + uniqueness + "')");
+  }
   for (const Config& c : configs) {
     stereo::MatchOptions check = base.match;
     check.alpha = c.alpha;
@@ -437,6 +483,7 @@ int main(int argc, char** argv) {
     for (std::size_t c = 0; c < configs.size(); ++c) {
       const auto& s = o.scores[c];
       totals[c].pairs += s.pairs;
+      totals[c].points += s.points;
       totals[c].squared_error_3d_m2 += s.squared_error_3d_m2;
       totals[c].points_3d += s.points_3d;
       totals[c].blobs += s.blobs;

@@ -87,6 +87,28 @@ enum class ConflictRule {
   kLowerPenalty,
 };
 
+// How the three penalties of a candidate (s, t) are measured.
+enum class PenaltyRule {
+  // The paper's: P_1 = |x position(s) - x position(t)| (the disparity of the end points'
+  // midpoints), P_2 = |y position(s) - y position(t)|, P_3 = |rows(s) - rows(t)|.
+  kPaper,
+  // For stripes broken into pieces (a stripe's segment in one image may be several in the
+  // other): P_1 = the disparity above the window's lower bound on the middle shared row,
+  // x_left - x_right - min.At(x_left, y) (with the paper's constant window, min = 0, this is
+  // the disparity itself; with the working volume, the height above the table in disparity);
+  // P_2 = rows of the shorter segment that the other does not cover (0 when one holds the
+  // other); P_3 = |rows(s) - rows(t)| as the paper's. A piece of a long stripe then costs no more
+  // than a segment of its own length.
+  kSharedRows,
+};
+
+// Which segments a pair uses up.
+enum class Uniqueness {
+  kSegment,  // at most one partner per segment: the paper's one-to-one
+  kRow,      // at most one partner per segment on each row: the pieces of a broken stripe in
+             // one image may all pair with its one segment in the other, on disjoint rows
+};
+
 // An affine bound on the disparity at the left pixel (x, y):
 //   disparity_px(x, y) = constant_px + per_x * x + per_y * y.
 // A constant (per_x = per_y = 0) is the paper's d; the disparity of a plane on a parallel rig is
@@ -106,18 +128,39 @@ struct DisparityWindow {
   DisparityBound max{140.0, 0.0, 0.0};
 };
 
+// A known surface that most stripes fall on (the table): pairs whose disparity follows it are
+// matched before any matcher runs. A candidate follows the plane when its disparity lies within
+// tolerance_px of plane.At(x_left, y) on at least min_fraction of its shared rows, and it shares
+// at least min_rows rows. Such pairs are taken by most rows on the plane (then least penalty),
+// at most one partner per segment on each row, so that the pieces of a stripe broken in one
+// image all pair with its whole segment in the other; the segments they use are then left out of
+// the chosen matcher. A wrong pair that follows the plane over many rows needs a neighbouring
+// stripe exactly where the plane puts the right one, which the disparity window (spanning
+// several stripe periods where the table is far) cannot rule out but the plane can.
+struct SupportPlane {
+  bool enabled = false;
+  DisparityBound plane;  // the table's disparity (PlaneDisparity)
+  double tolerance_px = 0.75;
+  double min_fraction = 0.9;
+  int min_rows = 5;
+};
+
 // Every option of the three matchers; the defaults are the paper's where it gives one.
 struct MatchOptions {
   // alpha_1..3: weights of the normalised x position, y position and length penalties. The paper
   // uses (0.3, 0.3, 0.4). Finite, >= 0, not all zero.
   std::array<double, 3> alpha = {0.3, 0.3, 0.4};
   EpipolarRule epipolar = EpipolarRule::kEndPoints;
+  PenaltyRule penalties = PenaltyRule::kPaper;
+  // kOrdered only (the paper's matcher and the assignment are one-to-one by construction).
+  Uniqueness uniqueness = Uniqueness::kSegment;
   // kEndPoints: the largest |delta_y| of an end point, px; finite, >= 0.
   double epipolar_tolerance_px = 2.0;
   // kRowOverlap: the least shared rows as a fraction of the shorter segment's rows, in (0, 1].
   double min_row_overlap = 0.3;
   DisparityWindow disparity;
   ConflictRule conflict = ConflictRule::kRegret;  // kPaper only
+  SupportPlane support;                           // off: the paper has no such stage
   // kAssignment and kOrdered: leaving a segment unmatched costs no_match_gate / 2, so a pair is
   // matched only where its total penalty is below the gate (the assignment's dummy cost; the
   // dynamic programme's skip cost per segment). Total penalties lie in [0, sum(alpha)], so the
@@ -147,6 +190,7 @@ struct SegmentPair {
 // How much work the constraints saved, for reports.
 struct MatchCounts {
   std::int64_t pairs = 0;       // S x T, the pairs the paper compares
+  int on_support = 0;           // pairs taken by the support-plane stage
   std::int64_t examined = 0;    // pairs the candidate index tested against the constraints
   std::int64_t candidates = 0;  // pairs that met both constraints and got penalties
   std::int64_t pruned() const { return pairs - candidates; }

@@ -50,4 +50,25 @@ PairScore ScorePairs(std::span<const PredictedPair> predicted, std::span<const i
                      std::span<const int> right_follows, const SceneTruth& truth,
                      const MatchScoreOptions& options = {});
 
+// The same question asked of the matched rows (the 3D points) rather than the pairs: a long
+// stripe and a three-row fragment weigh by their rows, and extracted segments need not break
+// where the renderer's truth segments do. On each shared row of a predicted pair the left and
+// the right x are looked up among that row's truth crossings (within tolerance_px); the row is
+// correct when the two truth segments found are a true pair. Findable rows: for each true pair,
+// the rows on which some extracted segment lies on its left side and some on its right side;
+// found: those of them that a correct row of a predicted pair recovers.
+struct PointScore {
+  long predicted = 0;
+  long correct = 0;
+  long findable = 0;
+  long found = 0;
+  double precision() const { return predicted > 0 ? double(correct) / double(predicted) : 1.0; }
+  double recall() const { return findable > 0 ? double(found) / double(findable) : 1.0; }
+  PointScore& operator+=(const PointScore& other);
+};
+
+PointScore ScorePoints(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                       std::span<const PredictedPair> predicted, const SceneTruth& truth,
+                       const MatchScoreOptions& options = {});
+
 }  // namespace stereo

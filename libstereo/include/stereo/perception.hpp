@@ -34,6 +34,9 @@ struct PerceptionOptions {
   Matcher matcher = Matcher::kOrdered;
   MatchOptions match = PerceptionMatchOptions();
   bool use_working_volume = true;
+  // Pairs on the table plane first (MatchOptions::support, the plane from the scene's table_z);
+  // false leaves options.match.support as given.
+  bool table_first = true;
   double max_height_m = 0.15;        // tallest object above the table, metres
   double disparity_margin_px = 1.0;  // the window widened by this for sub-pixel error
   bool refine_triangulation = false;

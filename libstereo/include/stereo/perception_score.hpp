@@ -1,9 +1,11 @@
 // Scoring a whole perception frame against a renderer's truth.json: the pairs (match_score.hpp),
 // the 3D error of the points of correct pairs, and the blobs against the objects.
 //
-// 3D error: for a correct pair, each triangulated row against the triangulation (same two
-// matrices) of the truth segments' x on that row: the error of the recovered geometry, with the
-// renderer's surface as the reference, needing nothing beyond truth.json.
+// 3D error: for each pair whose sides follow one stripe on one surface, each triangulated row
+// whose two points lie on those truth segments (within the score's tolerance) against the
+// triangulation (same two matrices) of the truth segments' x on that row: the error of the
+// recovered geometry, with the renderer's surface as the reference, needing nothing beyond
+// truth.json.
 //
 // Blobs: a blob belongs to the object whose footprint (the rectangle of its size and yaw, grown
 // by footprint_margin_m) holds the blob's centroid; a blob on no object is spurious. An object is
@@ -38,7 +40,8 @@ struct BlobScore {
 };
 
 struct FrameScore {
-  PairScore pairs;
+  PairScore pairs;    // ScorePairs: by the truth segment each side follows
+  PointScore points;  // ScorePoints: the matched rows
   double squared_error_3d_m2 = 0.0;  // summed over the points of correct pairs
   long points_3d = 0;
   BlobScore blobs;
