@@ -42,7 +42,7 @@ add_test(NAME Install.FindPackageFromAnotherProject
 set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 600)
 hmi_add_test(test_stripes SOURCES test_stripes.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_triangulate SOURCES test_triangulate.cpp LIBS stereo::stereo synth::synth)
-foreach(suite test_match test_match_candidates test_match_accuracy)
+foreach(suite test_match test_match_candidates test_match_accuracy test_match_pieces)
   hmi_add_test(${suite} SOURCES ${suite}.cpp LIBS stereo::stereo synth::synth)
 endforeach()
 hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)

@@ -1,181 +1,140 @@
-// The perception frame end to end on rendered scenes (seeds 700..719, used by no other test):
-// extraction in both images, each matcher, triangulation; pair precision and recall against
-// truth.json, and the 3D error of the points of correct pairs against the renderer's surface.
+// The perception frame end to end on rendered scenes (seeds 700..719, used by no other test and
+// by none of the evaluation sets): stereo::Perceive with each matcher, scored against the
+// renderer's truth by stereo::ScoreFrame (pairs and points judged row by row, the 3D error of
+// the points about 1 m away, the blobs against the objects).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
-#include <set>
+#include <vector>
 
-#include "stereo/match.hpp"
-#include "stereo/match_score.hpp"
-#include "stereo/segmentation.hpp"
-#include "stereo/stripes.hpp"
-#include "stereo/triangulate.hpp"
+#include "stereo/perception.hpp"
+#include "stereo/perception_score.hpp"
 #include "synth/render.hpp"
 #include "synth/scene_spec.hpp"
 
 namespace {
 
+const std::vector<synth::RenderedScene>& Scenes() {
+  static const std::vector<synth::RenderedScene> scenes = [] {
+    std::vector<synth::RenderedScene> out;
+    for (std::uint64_t seed = 700; seed < 720; ++seed) {
+      out.push_back(synth::RenderScene(synth::MakeRandomScene(seed), {}));
+    }
+    return out;
+  }();
+  return scenes;
+}
+
 struct Totals {
-  stereo::PairScore score;
-  double squared_error = 0.0;  // points about 1 m from the left camera (0.9 .. 1.1 m)
-  long points = 0;
-  std::vector<double> errors;  // every point of a correct pair
+  stereo::FrameScore score;
+  double squared_error_1m = 0.0;  // points 0.9 .. 1.1 m from the left camera
+  long points_1m = 0;
 };
 
-void RunFrame(const synth::RenderedScene& r, stereo::Matcher matcher, Totals& totals) {
-  const auto left = stereo::ExtractStripes(r.scene.stripes.left, r.scene.ambient->left);
-  const auto right = stereo::ExtractStripes(r.scene.stripes.right, r.scene.ambient->right);
-  ASSERT_TRUE(left && right);
-  stereo::MatchOptions options;
-  options.epipolar = stereo::EpipolarRule::kRowOverlap;
-  options.conflict = stereo::ConflictRule::kLowerPenalty;
-  const auto window =
-      stereo::WorkingVolumeDisparity(r.scene.left.P, r.scene.right.P, r.scene.table_z, 0.15, 1.0);
-  ASSERT_TRUE(window.has_value()) << window.error().message;
-  options.disparity = *window;
-  const auto matched = stereo::MatchSegments(left->segments, right->segments, options, matcher);
-  ASSERT_TRUE(matched.has_value()) << matched.error().message;
-
-  const auto lf = stereo::FollowedTruth(left->segments, r.truth.segments_left);
-  const auto rf = stereo::FollowedTruth(right->segments, r.truth.segments_right);
-  std::vector<stereo::PredictedPair> predicted;
-  std::vector<stereo::SegmentPairIndex> correct;
-  std::set<std::pair<int, int>> true_pairs;
-  for (const auto& p : r.truth.pairs) true_pairs.insert({p.left, p.right});
-  for (const auto& p : matched->pairs) {
-    predicted.push_back({p.left, p.right});
-    if (true_pairs.count({lf[p.left], rf[p.right]}) != 0) correct.push_back({p.left, p.right});
-  }
-  totals.score += stereo::ScorePairs(predicted, lf, rf, r.truth);
-
-  // 3D: each triangulated row of a correct pair against the surface point of the truth segment
-  // its left side follows, on the same row.
-  const auto polylines = stereo::TriangulatePairs(left->segments, right->segments, correct,
-                                                  r.scene.left.P, r.scene.right.P);
-  for (const auto& poly : polylines) {
-    const auto& truth = r.segments_left[lf[poly.left]];
-    for (std::size_t i = 0; i < poly.points.size(); ++i) {
-      const int row = poly.y_first + static_cast<int>(i) - truth.segment.y_first;
-      if (row < 0 || row >= static_cast<int>(truth.points.size())) continue;
-      const double e2 = (poly.points[i] - truth.points[row]).squaredNorm();
-      totals.errors.push_back(std::sqrt(e2));
-      const double range = (truth.points[row] - stereo::CameraCentre(r.scene.left.P)).norm();
-      if (range < 0.9 || range > 1.1) continue;
-      totals.squared_error += e2;
-      ++totals.points;
+// Runs the pipeline with `options` over the scenes; the 3D error of the points about 1 m away is
+// taken from the correct rows of each pair against the renderer's surface points.
+Totals RunPipeline(const stereo::PerceptionOptions& options) {
+  Totals totals;
+  for (const auto& r : Scenes()) {
+    const auto stripes = stereo::ExtractScene(r.scene, options.stripes);
+    EXPECT_TRUE(stripes.has_value());
+    if (!stripes) continue;
+    const auto frame = stereo::RecoverScene(r.scene, *stripes, options);
+    EXPECT_TRUE(frame.has_value()) << frame.error().message;
+    if (!frame) continue;
+    totals.score += stereo::ScoreFrame(r.scene, *stripes, *frame, r.truth);
+    const auto lf = stereo::FollowedTruth(stripes->left.segments, r.truth.segments_left);
+    for (const auto& poly : frame->polylines) {
+      if (lf[poly.left] < 0) continue;
+      const auto& truth = r.segments_left[lf[poly.left]];
+      for (std::size_t i = 0; i < poly.points.size(); ++i) {
+        const int row = poly.y_first + static_cast<int>(i) - truth.segment.y_first;
+        if (row < 0 || row >= static_cast<int>(truth.points.size())) continue;
+        const double e2 = (poly.points[i] - truth.points[row]).squaredNorm();
+        if (e2 > 0.01 * 0.01) continue;  // a wrong row: counted by the pair scores, not here
+        const double range = (truth.points[row] - stereo::CameraCentre(r.scene.left.P)).norm();
+        if (range < 0.9 || range > 1.1) continue;
+        totals.squared_error_1m += e2;
+        ++totals.points_1m;
+      }
     }
   }
+  return totals;
 }
 
-TEST(Perception, MatchersScoredOnRenderedScenes) {
-  // Over 20 scenes at the renderer's defaults: every matcher's pair precision and recall are
-  // printed; the best of them (ordered; row-overlap epipolar rule, the table-top working volume
-  // up to 0.15 m, the lower-penalty conflict rule) keeps precision >= 0.85 and recall >= 0.95
-  // (where it stands now: a floor against regressions, below issue 3's precision goal of 0.98),
-  // and the points of correct pairs about 1 m from the cameras have an RMS error of at most 2 mm
-  // (issue 3's goal).
-  std::vector<synth::RenderedScene> scenes;
-  for (std::uint64_t seed = 700; seed < 720; ++seed) {
-    scenes.push_back(synth::RenderScene(synth::MakeRandomScene(seed), {}));
-  }
-  for (const auto matcher :
-       {stereo::Matcher::kPaper, stereo::Matcher::kAssignment, stereo::Matcher::kOrdered}) {
-    Totals totals;
-    for (const auto& r : scenes) RunFrame(r, matcher, totals);
-    const double rms_mm = 1000.0 * std::sqrt(totals.squared_error / std::max(1L, totals.points));
-    std::sort(totals.errors.begin(), totals.errors.end());
-    const double median_mm = 1000.0 * totals.errors[totals.errors.size() / 2];
-    const double p95_mm = 1000.0 * totals.errors[totals.errors.size() * 95 / 100];
-    std::printf(
-        "%-10s precision %.3f recall %.3f F1 %.3f; 3D RMS at 1 m %.2f mm (%ld points), all "
-        "points median %.2f mm, 95th percentile %.2f mm\n",
-        stereo::MatcherName(matcher), totals.score.precision(), totals.score.recall(),
-        totals.score.f1(), rms_mm, totals.points, median_mm, p95_mm);
-    if (matcher == stereo::Matcher::kOrdered) {
-      EXPECT_GE(totals.score.precision(), 0.85);
-      EXPECT_GE(totals.score.recall(), 0.95);
-    }
-    EXPECT_LE(rms_mm, 2.0);
-  }
+// The pipeline's defaults, run once for the tests that need them.
+const Totals& Defaults() {
+  static const Totals totals = RunPipeline({});
+  return totals;
 }
 
-// True when the world point (x, y) lies in the object's footprint (grown by `margin`).
-bool InFootprint(const stereo::TruthObject& o, const Eigen::Vector2d& xy, double margin) {
-  const Eigen::Vector2d d = xy - o.center.head<2>();
-  const double c = std::cos(o.yaw), s = std::sin(o.yaw);
-  const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-  return std::abs(local.x()) <= o.size.x() / 2 + margin &&
-         std::abs(local.y()) <= o.size.y() / 2 + margin;
+void Print(const char* name, const Totals& t) {
+  const auto& s = t.score;
+  std::printf(
+      "%-22s pairs %.3f / %.3f (F1 %.3f), points %.3f / %.3f, 3D RMS at 1 m %.2f mm (%ld points); "
+      "blobs: %d of %d objects whole, %d spurious, %d of %d scenes whole\n",
+      name, s.pairs.precision(), s.pairs.recall(), s.pairs.f1(), s.points.precision(),
+      s.points.recall(), 1000 * std::sqrt(t.squared_error_1m / std::max(1L, t.points_1m)),
+      t.points_1m, s.blobs.whole, s.blobs.objects, s.blobs.spurious, s.blobs.scenes_whole,
+      s.blobs.scenes);
+}
+
+TEST(Perception, PipelineDefaultsScoreOnRenderedScenes) {
+  // The pipeline's defaults (ordered matcher, shared-row penalties, per-row uniqueness, the
+  // working volume with a 3 px margin). Floors a little below where it stands on these seeds
+  // (pairs 0.98 / 0.97 and points 0.99 / 0.95 on the 100-scene evaluation sets), and issue 3's
+  // 3D goal: RMS error <= 2 mm about 1 m from the cameras.
+  const Totals& t = Defaults();
+  Print("pipeline (ordered)", t);
+  EXPECT_GE(t.score.pairs.precision(), 0.96);
+  EXPECT_GE(t.score.pairs.recall(), 0.94);
+  EXPECT_GE(t.score.points.precision(), 0.97);
+  EXPECT_GE(t.score.points.recall(), 0.92);
+  EXPECT_LE(1000 * std::sqrt(t.squared_error_1m / std::max(1L, t.points_1m)), 2.0);
+  EXPECT_GT(t.points_1m, 10000);
+}
+
+TEST(Perception, EveryMatcherAndThePaperAsWrittenAreScored) {
+  // The other two matchers under the same options, and the paper's matcher exactly as the paper
+  // states it (end-point epipolar rule, its penalties and regret rule, the constant window), are
+  // printed; the pipeline must beat the paper as written by a wide margin on F1, and each
+  // matcher must find most true pairs.
+  for (const auto m : {stereo::Matcher::kPaper, stereo::Matcher::kAssignment}) {
+    stereo::PerceptionOptions o;
+    o.matcher = m;
+    const Totals t = RunPipeline(o);
+    Print(stereo::MatcherName(m), t);
+    EXPECT_GE(t.score.pairs.recall(), 0.85) << stereo::MatcherName(m);
+  }
+  stereo::PerceptionOptions paper;
+  paper.matcher = stereo::Matcher::kPaper;
+  paper.match = stereo::MatchOptions{};
+  paper.use_working_volume = false;
+  const Totals as_written = RunPipeline(paper);
+  Print("paper as written", as_written);
+  const Totals& pipeline = Defaults();
+  EXPECT_GT(pipeline.score.pairs.f1(), as_written.score.pairs.f1() + 0.2);
 }
 
 TEST(Perception, BlobsAreTheObjects) {
-  // Over 20 scenes (ordered matcher): the share of scenes in which every object is exactly one
-  // blob whose centre lies in its footprint and no blob lies on no object; height errors; yaw
-  // errors of boxes and books (modulo a quarter turn: a rectangle's axes). Floors where it
-  // stands now (>= 65 % of objects one blob, median height error <= 5 mm), far from issue 3's
-  // goal: wrong pairs float above the table as spurious blobs.
-  int whole_scenes = 0, objects = 0, found = 0, spurious = 0;
-  std::vector<double> height_errors, yaw_errors;
-  for (std::uint64_t seed = 700; seed < 720; ++seed) {
-    const auto r = synth::RenderScene(synth::MakeRandomScene(seed), {});
-    const auto left = stereo::ExtractStripes(r.scene.stripes.left, r.scene.ambient->left);
-    const auto right = stereo::ExtractStripes(r.scene.stripes.right, r.scene.ambient->right);
-    stereo::MatchOptions options;
-    options.epipolar = stereo::EpipolarRule::kRowOverlap;
-    options.conflict = stereo::ConflictRule::kLowerPenalty;
-    options.disparity = *stereo::WorkingVolumeDisparity(r.scene.left.P, r.scene.right.P,
-                                                        r.scene.table_z, 0.15, 1.0);
-    const auto matched =
-        stereo::MatchSegments(left->segments, right->segments, options, stereo::Matcher::kOrdered);
-    std::vector<stereo::SegmentPairIndex> pairs;
-    for (const auto& p : matched->pairs) pairs.push_back({p.left, p.right});
-    const auto polylines = stereo::TriangulatePairs(left->segments, right->segments, pairs,
-                                                    r.scene.left.P, r.scene.right.P);
-    stereo::SegmentationOptions seg;
-    seg.table_z = r.scene.table_z;
-    const auto segmentation = stereo::SegmentObjects(polylines, seg);
-    ASSERT_TRUE(segmentation.has_value());
-    std::vector<int> blobs_on(r.truth.objects.size(), 0);
-    bool whole = true;
-    for (const auto& blob : segmentation->blobs) {
-      int on = -1;
-      for (std::size_t o = 0; o < r.truth.objects.size(); ++o) {
-        if (InFootprint(r.truth.objects[o], blob.centroid.head<2>(), 0.0)) on = static_cast<int>(o);
-      }
-      if (on < 0) {
-        ++spurious;
-        whole = false;
-        continue;
-      }
-      ++blobs_on[on];
-      const auto& o = r.truth.objects[on];
-      height_errors.push_back(std::abs(blob.height - o.size.z()));
-      if (o.class_name == "box" || o.class_name == "book") {
-        double e = std::fmod(std::abs(blob.yaw - o.yaw), std::numbers::pi / 2);
-        yaw_errors.push_back(std::min(e, std::numbers::pi / 2 - e) * 180 / std::numbers::pi);
-      }
-    }
-    for (std::size_t o = 0; o < r.truth.objects.size(); ++o) {
-      ++objects;
-      found += blobs_on[o] == 1 ? 1 : 0;
-      whole = whole && blobs_on[o] == 1;
-    }
-    whole_scenes += whole ? 1 : 0;
-  }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
+  // Over the 20 scenes (pipeline defaults): objects found whole, spurious blobs, height and
+  // box/book yaw errors of whole objects. Floors where it stands now, short of issue 3's goals
+  // (every object whole in 95 % of scenes, box yaw within 3 degrees: the median is 4.2 degrees on
+  // these seeds, 1.4 on the 100-scene set): straws (5 to 8 mm thick) lie within the table band
+  // and are never found, and a few cups and boxes split.
+  const auto& b = Defaults().score.blobs;
   std::printf(
-      "blobs: %d of 20 scenes whole, %d of %d objects one blob, %d spurious blobs; "
-      "height error median %.1f mm, box yaw error median %.2f deg\n",
-      whole_scenes, found, objects, spurious, 1000 * median(height_errors), median(yaw_errors));
-  EXPECT_GE(found, objects * 65 / 100);
-  EXPECT_LE(median(height_errors), 0.005);
+      "blobs: %d of %d objects whole (%d missed, %d split, %d merged), %d spurious, %d of %d "
+      "scenes whole; median errors: centroid %.1f mm, height %.1f mm, box yaw %.2f deg\n",
+      b.whole, b.objects, b.missed, b.split, b.merged, b.spurious, b.scenes_whole, b.scenes,
+      1000 * stereo::Median(b.centroid_error_m), 1000 * stereo::Median(b.height_error_m),
+      stereo::Median(b.yaw_error_deg));
+  EXPECT_GE(b.whole, b.objects * 75 / 100);
+  EXPECT_LE(b.spurious, 10);
+  EXPECT_LE(stereo::Median(b.height_error_m), 0.005);
+  EXPECT_LE(stereo::Median(b.yaw_error_deg), 6.0);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # Thin command-line programs: argument parsing, file I/O, progress; the work is in the libraries.
-add_library(tool_common STATIC common/picture.cpp common/progress.cpp)
+add_library(tool_common STATIC common/perception_flags.cpp common/picture.cpp common/progress.cpp)
 target_include_directories(tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tool_common PUBLIC CLI11::CLI11 stereo::stereo opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs)

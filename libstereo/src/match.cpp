@@ -186,8 +186,7 @@ Expected<MatchResult> MatchSegments(std::span<const StripeSegment> left,
     case Matcher::kOrdered:
       result.pairs = match_internal::OrderedMatch(*left_summary, *right_summary, candidates.pairs,
                                                   options.no_match_gate, options.ordered_row_step,
-                                                  options.uniqueness,
-                                                  &result.counts.components);
+                                                  options.uniqueness, &result.counts.components);
       break;
   }
   if (!on_support.empty()) {

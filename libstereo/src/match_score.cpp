@@ -131,29 +131,37 @@ std::unordered_map<int, std::set<int>> RowsSeen(std::span<const StripeSegment> e
 
 }  // namespace
 
-PointScore ScorePoints(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
-                       std::span<const PredictedPair> predicted, const SceneTruth& truth,
-                       const MatchScoreOptions& options) {
+RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                   std::span<const PredictedPair> predicted, const SceneTruth& truth,
+                   const MatchScoreOptions& options) {
   std::set<std::pair<int, int>> true_pairs;
   for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
   const RowIndex left_rows = IndexRows(truth.segments_left);
   const RowIndex right_rows = IndexRows(truth.segments_right);
 
-  PointScore score;
-  std::map<std::pair<int, int>, std::set<int>> found;  // true pair -> rows recovered
+  RowScore score;
+  std::map<std::pair<int, int>, std::set<int>> found;           // by any correct row
+  std::map<std::pair<int, int>, std::set<int>> found_by_pairs;  // by rows of correct pairs
+  std::vector<std::pair<std::pair<int, int>, int>> rows;        // this pair's correct rows
   for (const PredictedPair& p : predicted) {
     const StripeSegment& s = left[p.left];
     const StripeSegment& t = right[p.right];
     const int lo = std::max(s.y_first, t.y_first);
     const int hi = std::min(s.y_first + s.length(), t.y_first + t.length()) - 1;
+    rows.clear();
     for (int y = lo; y <= hi; ++y) {
-      ++score.predicted;
       const int l = TruthAt(left_rows, y, s.x[y - s.y_first], options.tolerance_px);
       const int r = TruthAt(right_rows, y, t.x[y - t.y_first], options.tolerance_px);
       if (l < 0 || r < 0 || true_pairs.count({l, r}) == 0) continue;
-      ++score.correct;
+      rows.push_back({{l, r}, y});
       found[{l, r}].insert(y);
     }
+    score.points.predicted += std::max(0, hi - lo + 1);
+    score.points.correct += static_cast<long>(rows.size());
+    ++score.pairs.predicted;
+    if (hi < lo || 2 * static_cast<int>(rows.size()) <= hi - lo + 1) continue;
+    ++score.pairs.correct;
+    for (const auto& [key, y] : rows) found_by_pairs[key].insert(y);
   }
   const auto left_seen = RowsSeen(left, left_rows, options.tolerance_px);
   const auto right_seen = RowsSeen(right, right_rows, options.tolerance_px);
@@ -161,11 +169,18 @@ PointScore ScorePoints(std::span<const StripeSegment> left, std::span<const Stri
     const auto sl = left_seen.find(pair.first), sr = right_seen.find(pair.second);
     if (sl == left_seen.end() || sr == right_seen.end()) continue;
     const auto f = found.find(pair);
+    const auto fp = found_by_pairs.find(pair);
+    int findable = 0, by_pairs = 0;
     for (const int y : sl->second) {
       if (sr->second.count(y) == 0) continue;
-      ++score.findable;
-      score.found += f != found.end() && f->second.count(y) != 0 ? 1 : 0;
+      ++findable;
+      score.points.found += f != found.end() && f->second.count(y) != 0 ? 1 : 0;
+      by_pairs += fp != found_by_pairs.end() && fp->second.count(y) != 0 ? 1 : 0;
     }
+    score.points.findable += findable;
+    if (findable < options.min_rows) continue;
+    ++score.pairs.truth_pairs;
+    score.pairs.found += by_pairs >= std::min(options.min_rows, findable) ? 1 : 0;
   }
   return score;
 }

@@ -16,6 +16,9 @@ MatchOptions PerceptionMatchOptions() {
   MatchOptions options;
   options.epipolar = EpipolarRule::kRowOverlap;
   options.conflict = ConflictRule::kLowerPenalty;
+  options.penalties = PenaltyRule::kSharedRows;
+  options.uniqueness = Uniqueness::kRow;
+  options.alpha = {0.6, 0.2, 0.2};
   return options;
 }
 

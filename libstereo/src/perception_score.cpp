@@ -65,6 +65,7 @@ double FrameScore::rms_3d_m() const {
 FrameScore& FrameScore::operator+=(const FrameScore& other) {
   pairs += other.pairs;
   points += other.points;
+  pairs_followed += other.pairs_followed;
   squared_error_3d_m2 += other.squared_error_3d_m2;
   points_3d += other.points_3d;
   blobs += other.blobs;
@@ -139,9 +140,11 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
   std::vector<PredictedPair> predicted;
   predicted.reserve(frame.matched.pairs.size());
   for (const auto& p : frame.matched.pairs) predicted.push_back({p.left, p.right});
-  score.pairs = ScorePairs(predicted, lf, rf, truth, options.match);
-  score.points = ScorePoints(stripes.left.segments, stripes.right.segments, predicted, truth,
-                             options.match);
+  const RowScore rows =
+      ScoreRows(stripes.left.segments, stripes.right.segments, predicted, truth, options.match);
+  score.pairs = rows.pairs;
+  score.points = rows.points;
+  score.pairs_followed = ScorePairs(predicted, lf, rf, truth, options.match);
 
   std::set<std::pair<int, int>> true_pairs;
   for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});

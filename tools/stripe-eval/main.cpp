@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/perception_flags.hpp"
 #include "common/progress.hpp"
 #include "common/tool.hpp"
 #include "stereo/file_io.hpp"
@@ -32,6 +33,7 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using tools::PerceptionFlags;
 
 namespace {
 
@@ -46,6 +48,7 @@ struct Config {
 struct Totals {
   stereo::PairScore pairs;
   stereo::PointScore points;
+  stereo::PairScore pairs_followed;
   double squared_error_3d_m2 = 0.0;
   long points_3d = 0;
   stereo::BlobScore blobs;
@@ -136,8 +139,11 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
       {"precision", t.pairs.precision()},
       {"recall", t.pairs.recall()},
       {"f1", t.pairs.f1()},
-      {"points", json::object({{"precision", t.points.precision()},
-                               {"recall", t.points.recall()}})},
+      {"points",
+       json::object({{"precision", t.points.precision()}, {"recall", t.points.recall()}})},
+      {"followed", json::object({{"precision", t.pairs_followed.precision()},
+                                 {"recall", t.pairs_followed.recall()},
+                                 {"f1", t.pairs_followed.f1()}})},
       {"rms_3d_m", rms},
       {"time_ms_median", stereo::Median(t.total_ms)},
       {"sums",
@@ -145,8 +151,10 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
         {"correct", t.pairs.correct},
         {"truth_pairs", t.pairs.truth_pairs},
         {"found", t.pairs.found},
-        {"points", json::array({t.points.predicted, t.points.correct, t.points.findable,
-                                t.points.found})},
+        {"points",
+         json::array({t.points.predicted, t.points.correct, t.points.findable, t.points.found})},
+        {"followed", json::array({t.pairs_followed.predicted, t.pairs_followed.correct,
+                                  t.pairs_followed.truth_pairs, t.pairs_followed.found})},
         {"squared_error_3d_m2", t.squared_error_3d_m2},
         {"points_3d", t.points_3d},
         {"time_ms", t.total_ms}}}};
@@ -200,11 +208,12 @@ void PrintSummary(const json& out) {
   auto line = [](const json& r) {
     std::printf(
         "%-10s weights %.2f,%.2f,%.2f  precision %.4f recall %.4f F1 %.4f  3D RMS %.2f mm"
-        "  (points: %.4f / %.4f)",
+        "\n           points %.4f / %.4f; pairs by followed segment %.4f / %.4f",
         r["matcher"].get<std::string>().c_str(), r["weights"][0].get<double>(),
         r["weights"][1].get<double>(), r["weights"][2].get<double>(), r["precision"].get<double>(),
         r["recall"].get<double>(), r["f1"].get<double>(), 1000 * r["rms_3d_m"].get<double>(),
-        r["points"]["precision"].get<double>(), r["points"]["recall"].get<double>());
+        r["points"]["precision"].get<double>(), r["points"]["recall"].get<double>(),
+        r["followed"]["precision"].get<double>(), r["followed"]["recall"].get<double>());
     if (r.contains("blobs")) {
       const auto& b = r["blobs"];
       std::printf(
@@ -263,8 +272,10 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
         for (const char* k : {"predicted", "correct", "truth_pairs", "found", "points_3d"}) {
           into[k] = into.at(k).get<long>() + from.at(k).get<long>();
         }
-        for (int k = 0; k < 4; ++k) {
-          into["points"][k] = into.at("points").at(k).get<long>() + from.at("points").at(k).get<long>();
+        for (const char* k : {"points", "followed"}) {
+          for (int i = 0; i < 4; ++i) {
+            into[k][i] = into.at(k).at(i).get<long>() + from.at(k).at(i).get<long>();
+          }
         }
         into["squared_error_3d_m2"] = into.at("squared_error_3d_m2").get<double>() +
                                       from.at("squared_error_3d_m2").get<double>();
@@ -302,6 +313,10 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
     const auto& f = s["points"];
     stereo::PointScore q{f[0].get<long>(), f[1].get<long>(), f[2].get<long>(), f[3].get<long>()};
     r["points"] = json::object({{"precision", q.precision()}, {"recall", q.recall()}});
+    const auto& g = s["followed"];
+    stereo::PairScore u{g[0].get<int>(), g[1].get<int>(), g[2].get<int>(), g[3].get<int>()};
+    r["followed"] =
+        json::object({{"precision", u.precision()}, {"recall", u.recall()}, {"f1", u.f1()}});
     const long n = s["points_3d"].get<long>();
     r["rms_3d_m"] = n > 0 ? std::sqrt(s["squared_error_3d_m2"].get<double>() / double(n)) : 0.0;
     r["time_ms_median"] = stereo::Median(s["time_ms"].get<std::vector<double>>());
@@ -330,41 +345,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   fs::path dataset, json_out, csv_out;
   std::vector<std::string> matcher_names;
-  std::vector<double> weights;
   double sweep = 0.0;
   std::string shard;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool blobs_flag = false, no_blobs = false, quiet = false;
-  double max_height = 0.15;
-  std::string penalties = "paper", uniqueness = "segment";
-  app.add_option("--penalties", penalties, "paper | shared (see stereo/match.hpp)")
-      ->capture_default_str();
-  app.add_option("--uniqueness", uniqueness, "ordered matcher: segment | row")
-      ->capture_default_str();
-  stereo::StripeExtractionOptions extraction;
-  app.add_option("--noise-k", extraction.noise_k, "extraction threshold, noise sigmas")
-      ->capture_default_str();
-  app.add_option("--max-gap-rows", extraction.max_gap_rows, "rows a segment may miss")
-      ->capture_default_str();
-  app.add_option("--strong-factor", extraction.strong_factor, "hysteresis: a kept segment's peak")
-      ->capture_default_str();
-  app.add_option("--min-length", extraction.min_length, "shortest segment kept, rows")
-      ->capture_default_str();
+  PerceptionFlags flags;
+  tools::AddPerceptionFlags(app, flags);
   app.add_option("--dataset", dataset, "a dataset folder (scene folders inside) or one scene");
   app.add_option("--matcher", matcher_names, "paper | assignment | ordered (repeat; default all)");
-  app.add_option("--weights", weights, "alpha for x position, y position, length: a,b,c")
-      ->delimiter(',')
-      ->expected(3);
   app.add_option("--sweep", sweep, "every weight triple on the simplex at this step (e.g. 0.05)");
   app.add_option("--shard", shard, "i/N: only scenes i, i+N, i+2N, ... (0 <= i < N)");
   app.add_option("--jobs", jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
-  double margin = 1.0;
-  app.add_option("--disparity-margin", margin, "the working volume's window widened by this, px")
-      ->capture_default_str();
-  app.add_option("--max-height", max_height, "working volume height above the table, metres")
-      ->capture_default_str();
-  bool no_table_first = false;
-  app.add_flag("--no-table-first", no_table_first, "no table-plane stage before the matcher");
   app.add_flag("--blobs", blobs_flag, "score blobs even in a sweep");
   app.add_flag("--no-blobs", no_blobs, "do not segment or score blobs");
   app.add_flag("--quiet", quiet, "no progress bar");
@@ -401,37 +392,25 @@ int main(int argc, char** argv) {
   }
   std::vector<std::array<double, 3>> alphas;
   if (sweep != 0.0) {
-    if (!weights.empty()) return tools::BadInput(kTool, "--weights and --sweep exclude each other");
+    if (!flags.weights.empty()) {
+      return tools::BadInput(kTool, "--weights and --sweep exclude each other");
+    }
     const double k = 1.0 / sweep;
     if (!(sweep > 0.0 && sweep <= 0.5) || std::abs(k - std::round(k)) > 1e-6) {
       return tools::BadInput(
           kTool, "--sweep must divide 1 (0.05, 0.1, 0.25, ...), got " + std::to_string(sweep));
     }
     alphas = Simplex(sweep);
-  } else if (!weights.empty()) {
-    alphas = {{weights[0], weights[1], weights[2]}};
-  } else {
-    alphas = {{0.3, 0.3, 0.4}};
+  } else if (!flags.weights.empty()) {
+    alphas = {{flags.weights[0], flags.weights[1], flags.weights[2]}};
   }
+  const auto parsed = tools::PerceptionOptionsFrom(flags);
+  if (!parsed) return tools::BadInput(kTool, parsed.error().message);
+  const stereo::PerceptionOptions base = *parsed;
+  if (alphas.empty()) alphas = {base.match.alpha};
   std::vector<Config> configs;
   for (const auto m : matchers) {
     for (const auto& a : alphas) configs.push_back({m, a});
-  }
-  stereo::PerceptionOptions base;
-  base.max_height_m = max_height;
-  base.disparity_margin_px = margin;
-  base.stripes = extraction;
-  base.table_first = !no_table_first;
-  if (penalties == "shared") {
-    base.match.penalties = stereo::PenaltyRule::kSharedRows;
-  } else if (penalties != "paper") {
-    return tools::BadInput(kTool, "--penalties must be paper or shared (got '" + penalties + "')");
-  }
-  if (uniqueness == "row") {
-    base.match.uniqueness = stereo::Uniqueness::kRow;
-  } else if (uniqueness != "segment") {
-    return tools::BadInput(kTool,
-                           "--uniqueness must be segment or row (got '" + uniqueness + "')");
   }
   for (const Config& c : configs) {
     stereo::MatchOptions check = base.match;
@@ -484,6 +463,7 @@ int main(int argc, char** argv) {
       const auto& s = o.scores[c];
       totals[c].pairs += s.pairs;
       totals[c].points += s.points;
+      totals[c].pairs_followed += s.pairs_followed;
       totals[c].squared_error_3d_m2 += s.squared_error_3d_m2;
       totals[c].points_3d += s.points_3d;
       totals[c].blobs += s.blobs;

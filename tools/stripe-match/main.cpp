@@ -5,18 +5,19 @@
 //   stripe-match SCENE --matcher assignment --weights 0.2,0.5,0.3 --ply /tmp/points.ply
 //
 // With a truth.json beside the scene it also prints the pair precision and recall.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "common/perception_flags.hpp"
 #include "common/picture.hpp"
 #include "common/tool.hpp"
 #include "stereo/file_io.hpp"
 #include "stereo/match.hpp"
-#include "stereo/match_score.hpp"
+#include "stereo/perception.hpp"
+#include "stereo/perception_score.hpp"
 #include "stereo/scene.hpp"
 #include "stereo/segmentation.hpp"
 #include "stereo/stripes.hpp"
@@ -28,11 +29,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kTool = "stripe-match";
-
-double Milliseconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
-      .count();
-}
 
 nlohmann::json SegmentsJson(const std::vector<stereo::StripeSegment>& segments) {
   nlohmann::json out = nlohmann::json::array();
@@ -81,88 +77,40 @@ int main(int argc, char** argv) {
       "--overlay /tmp/ptt.png",
       kTool};
   fs::path scene_folder, json_out, ply_out, overlay_out;
-  std::string matcher_name = "paper";
-  std::vector<double> weights;
-  std::string epipolar = "endpoints";
-  std::string conflict = "regret";
-  double max_height = 0.15;
+  std::string matcher_name = "ordered";
+  tools::PerceptionFlags flags;
   app.add_option("scene", scene_folder, "scene folder (stripe-scene/1)")->required();
   app.add_option("--matcher", matcher_name, "paper | assignment | ordered")->capture_default_str();
-  app.add_option("--weights", weights, "alpha for x position, y position, length: a,b,c")
-      ->delimiter(',')
-      ->expected(3);
-  app.add_option("--epipolar", epipolar, "endpoints (the paper's) | overlap")
-      ->capture_default_str();
-  app.add_option("--conflict", conflict,
-                 "the paper matcher's conflicts: regret (the paper's 2x2 rule) | lower")
-      ->capture_default_str();
-  app.add_option("--max-height", max_height,
-                 "working volume: nothing higher above the table than this, metres")
-      ->capture_default_str();
-  app.add_option("--json", json_out, "write segments, pairs and counts here");
+  tools::AddPerceptionFlags(app, flags);
+  app.add_option("--json", json_out, "write segments, pairs, blobs and timing here");
   app.add_option("--ply", ply_out, "write the triangulated points here (ASCII PLY)");
   app.add_option("--overlay", overlay_out, "write a picture of the segments and pairs here");
   if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
 
   const auto matcher = stereo::ParseMatcher(matcher_name);
   if (!matcher) return tools::BadInput(kTool, "--matcher: " + matcher.error().message);
-  stereo::MatchOptions options;
-  if (!weights.empty()) options.alpha = {weights[0], weights[1], weights[2]};
-  if (epipolar == "overlap") {
-    options.epipolar = stereo::EpipolarRule::kRowOverlap;
-  } else if (epipolar != "endpoints") {
-    return tools::BadInput(kTool,
-                           "--epipolar must be endpoints or overlap (got '" + epipolar + "')");
-  }
-  if (conflict == "lower") {
-    options.conflict = stereo::ConflictRule::kLowerPenalty;
-  } else if (conflict != "regret") {
-    return tools::BadInput(kTool, "--conflict must be regret or lower (got '" + conflict + "')");
-  }
-  if (!(max_height > 0.0 && max_height < 2.0)) {
-    return tools::BadInput(kTool, "--max-height must be in (0, 2) metres");
-  }
-  if (auto valid = options.Validate(); !valid) return tools::BadInput(kTool, valid.error().message);
+  auto parsed = tools::PerceptionOptionsFrom(flags);
+  if (!parsed) return tools::BadInput(kTool, parsed.error().message);
+  stereo::PerceptionOptions perception_options = *parsed;
+  perception_options.matcher = *matcher;
 
   const auto scene = stereo::ReadScene(scene_folder);
   if (!scene) return tools::BadInput(kTool, scene.error().message);
-  // The disparity window of the table-top working volume (the table up to --max-height above
-  // it), widened by 1 px for the segments' sub-pixel error.
-  const auto window = stereo::WorkingVolumeDisparity(scene->left.P, scene->right.P, scene->table_z,
-                                                     max_height, 1.0);
-  if (!window) return tools::BadInput(kTool, scene_folder.string() + ": " + window.error().message);
-  options.disparity = *window;
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const cv::Mat no_ambient;
-  const auto left = stereo::ExtractStripes(scene->stripes.left,
-                                           scene->ambient ? scene->ambient->left : no_ambient);
-  const auto right = stereo::ExtractStripes(scene->stripes.right,
-                                            scene->ambient ? scene->ambient->right : no_ambient);
-  if (!left)
-    return tools::BadInput(kTool, scene_folder.string() + ": left: " + left.error().message);
-  if (!right) {
-    return tools::BadInput(kTool, scene_folder.string() + ": right: " + right.error().message);
-  }
-  const double extract_ms = Milliseconds(t0);
-  const auto t1 = std::chrono::steady_clock::now();
-  const auto matched = stereo::MatchSegments(left->segments, right->segments, options, *matcher);
-  if (!matched) return tools::BadInput(kTool, matched.error().message);
-  const double match_ms = Milliseconds(t1);
-  const auto t2 = std::chrono::steady_clock::now();
-  std::vector<stereo::SegmentPairIndex> indices;
-  for (const auto& p : matched->pairs) indices.push_back({p.left, p.right});
-  const auto polylines = stereo::TriangulatePairs(left->segments, right->segments, indices,
-                                                  scene->left.P, scene->right.P);
-  const double triangulate_ms = Milliseconds(t2);
-  std::size_t points = 0;
-  for (const auto& p : polylines) points += p.points.size();
-  const auto t3 = std::chrono::steady_clock::now();
-  stereo::SegmentationOptions segmentation_options;
-  segmentation_options.table_z = scene->table_z;
-  const auto segmentation = stereo::SegmentObjects(polylines, segmentation_options);
-  if (!segmentation) return tools::BadInput(kTool, segmentation.error().message);
-  const double segment_ms = Milliseconds(t3);
+  const auto stripes = stereo::ExtractScene(*scene, perception_options.stripes);
+  if (!stripes)
+    return tools::BadInput(kTool, scene_folder.string() + ": " + stripes.error().message);
+  const auto frame = stereo::RecoverScene(*scene, *stripes, perception_options);
+  if (!frame) return tools::BadInput(kTool, scene_folder.string() + ": " + frame.error().message);
+  const auto* left = &stripes->left;
+  const auto* right = &stripes->right;
+  const auto* matched = &frame->matched;
+  const auto& polylines = frame->polylines;
+  const auto* segmentation = &frame->segmentation;
+  const auto& options = frame->match;
+  const std::size_t points = frame->points();
+  const double extract_ms = frame->timing.extraction_ms, match_ms = frame->timing.matching_ms,
+               triangulate_ms = frame->timing.triangulation_ms,
+               segment_ms = frame->timing.segmentation_ms;
 
   std::printf("%s: %zu left and %zu right segments, %zu pairs (%s matcher), %zu 3D points\n",
               scene_folder.string().c_str(), left->segments.size(), right->segments.size(),
@@ -206,15 +154,20 @@ int main(int argc, char** argv) {
   if (fs::exists(scene_folder / "truth.json")) {
     const auto truth = stereo::ReadTruth(scene_folder / "truth.json");
     if (!truth) return tools::BadInput(kTool, truth.error().message);
-    const auto lf = stereo::FollowedTruth(left->segments, truth->segments_left);
-    const auto rf = stereo::FollowedTruth(right->segments, truth->segments_right);
-    std::vector<stereo::PredictedPair> predicted;
-    for (const auto& p : matched->pairs) predicted.push_back({p.left, p.right});
-    const auto score = stereo::ScorePairs(predicted, lf, rf, *truth);
-    std::printf("truth: pair precision %.3f, recall %.3f, F1 %.3f (%d of %d predicted correct)\n",
-                score.precision(), score.recall(), score.f1(), score.correct, score.predicted);
+    const stereo::FrameScore frame_score = stereo::ScoreFrame(*scene, *stripes, *frame, *truth);
+    const auto& score = frame_score.pairs;
+    std::printf(
+        "truth: pair precision %.3f, recall %.3f, F1 %.3f (%d of %d predicted correct); points "
+        "%.3f / %.3f; 3D RMS %.2f mm\n",
+        score.precision(), score.recall(), score.f1(), score.correct, score.predicted,
+        frame_score.points.precision(), frame_score.points.recall(), 1000 * frame_score.rms_3d_m());
     out["score"] = {
-        {"precision", score.precision()}, {"recall", score.recall()}, {"f1", score.f1()}};
+        {"precision", score.precision()},
+        {"recall", score.recall()},
+        {"f1", score.f1()},
+        {"points",
+         {{"precision", frame_score.points.precision()}, {"recall", frame_score.points.recall()}}},
+        {"rms_3d_m", frame_score.rms_3d_m()}};
   }
   if (!json_out.empty()) {
     if (auto w = stereo::WriteFileAtomically(json_out, out.dump(1) + "\n"); !w) {

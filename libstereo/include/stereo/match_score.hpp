@@ -50,13 +50,18 @@ PairScore ScorePairs(std::span<const PredictedPair> predicted, std::span<const i
                      std::span<const int> right_follows, const SceneTruth& truth,
                      const MatchScoreOptions& options = {});
 
-// The same question asked of the matched rows (the 3D points) rather than the pairs: a long
-// stripe and a three-row fragment weigh by their rows, and extracted segments need not break
-// where the renderer's truth segments do. On each shared row of a predicted pair the left and
-// the right x are looked up among that row's truth crossings (within tolerance_px); the row is
-// correct when the two truth segments found are a true pair. Findable rows: for each true pair,
-// the rows on which some extracted segment lies on its left side and some on its right side;
-// found: those of them that a correct row of a predicted pair recovers.
+// Pairs and points judged row by row, for extracted segments, which need not break where the
+// renderer's truth segments do (extraction may join two truth pieces of one stripe across a
+// short gap, or end one early). On each shared row of a predicted pair the left and the right x
+// are looked up among that row's truth crossings (within tolerance_px); the row is correct when
+// the two truth segments found are a true pair.
+//   pairs: a predicted pair is correct when more than half of its shared rows are. A true pair
+//     counts in the recall when on at least min_rows rows some extracted segment lies on its
+//     left side and some on its right side ("findable" rows), and it is found when the correct
+//     pairs recover at least min_rows of those rows.
+//   points: the same for the matched rows (the 3D points), so that a long stripe and a
+//     three-row fragment weigh by their rows: precision = correct rows / matched rows, recall =
+//     findable rows recovered / findable rows.
 struct PointScore {
   long predicted = 0;
   long correct = 0;
@@ -67,8 +72,13 @@ struct PointScore {
   PointScore& operator+=(const PointScore& other);
 };
 
-PointScore ScorePoints(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
-                       std::span<const PredictedPair> predicted, const SceneTruth& truth,
-                       const MatchScoreOptions& options = {});
+struct RowScore {
+  PairScore pairs;
+  PointScore points;
+};
+
+RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                   std::span<const PredictedPair> predicted, const SceneTruth& truth,
+                   const MatchScoreOptions& options = {});
 
 }  // namespace stereo

@@ -24,9 +24,12 @@
 
 namespace stereo {
 
-// The match options the pipeline uses by default: the paper's weights, the row-overlap epipolar
-// rule (segments cut short by occlusion in one image keep their partner) and the lower-penalty
-// conflict rule.
+// The match options the pipeline uses by default, each measured against the paper's on rendered
+// scenes (stripe-eval; figures in docs/perception.md): the row-overlap epipolar rule (segments cut
+// short by occlusion in one image keep their partner), the shared-row penalties and per-row
+// uniqueness (a stripe broken into pieces in one image pairs with its whole segment in the
+// other), weights (0.6, 0.2, 0.2) from a sweep of the simplex, the lower-penalty conflict rule
+// for the paper's matcher.
 MatchOptions PerceptionMatchOptions();
 
 struct PerceptionOptions {
@@ -35,10 +38,14 @@ struct PerceptionOptions {
   MatchOptions match = PerceptionMatchOptions();
   bool use_working_volume = true;
   // Pairs on the table plane first (MatchOptions::support, the plane from the scene's table_z);
-  // false leaves options.match.support as given.
-  bool table_first = true;
-  double max_height_m = 0.15;        // tallest object above the table, metres
-  double disparity_margin_px = 1.0;  // the window widened by this for sub-pixel error
+  // false leaves options.match.support as given. Off: with the per-row uniqueness it loses
+  // more true pairs than it saves (pair recall 0.89 against 0.97).
+  bool table_first = false;
+  double max_height_m = 0.15;  // tallest object above the table, metres
+  // The window widened by this for the segments' error: the far table's stripes are faint, and
+  // their centres near a segment's ends are off by more than a pixel often enough that a 1 px
+  // margin loses true pairs to their neighbours (pair precision 0.93 against 0.98 with 3 px).
+  double disparity_margin_px = 3.0;
   bool refine_triangulation = false;
   SegmentationOptions segmentation;  // table_z is taken from the scene
   Expected<void> Validate() const;

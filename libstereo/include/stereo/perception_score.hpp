@@ -40,8 +40,9 @@ struct BlobScore {
 };
 
 struct FrameScore {
-  PairScore pairs;    // ScorePairs: by the truth segment each side follows
-  PointScore points;  // ScorePoints: the matched rows
+  PairScore pairs;                   // ScoreRows: judged row by row
+  PointScore points;                 // ScoreRows: the matched rows
+  PairScore pairs_followed;          // ScorePairs: by the truth segment each side follows
   double squared_error_3d_m2 = 0.0;  // summed over the points of correct pairs
   long points_3d = 0;
   BlobScore blobs;
