@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "stereo/match.hpp"
+#include "stereo/perception.hpp"
 #include "stereo/stripes.hpp"
 #include "stereo/triangulate.hpp"
 #include "synth/render.hpp"
@@ -81,28 +82,22 @@ BENCHMARK(BM_ExtractStripesBothImages)->Unit(benchmark::kMicrosecond);
 
 // The whole perception frame so far: extraction of both images, matching (row overlap, the
 // working-volume disparity window, lower-penalty conflicts), triangulation of every matched row.
+// The whole perception frame as stereo::Perceive runs it: extraction of both images, matching,
+// triangulation and segmentation into blobs, with the pipeline's defaults and each matcher.
 void BM_PerceptionFrame(benchmark::State& state) {
   const stereo::Scene& s = Pair();
-  stereo::MatchOptions options;
-  options.epipolar = stereo::EpipolarRule::kRowOverlap;
-  options.conflict = stereo::ConflictRule::kLowerPenalty;
-  options.disparity = *stereo::WorkingVolumeDisparity(s.left.P, s.right.P, s.table_z, 0.15, 1.0);
-  const auto matcher = static_cast<stereo::Matcher>(state.range(0));
-  std::size_t points = 0;
+  stereo::PerceptionOptions options;
+  options.matcher = static_cast<stereo::Matcher>(state.range(0));
+  std::size_t points = 0, blobs = 0;
   for (auto _ : state) {
-    const auto left = stereo::ExtractStripes(s.stripes.left, s.ambient->left);
-    const auto right = stereo::ExtractStripes(s.stripes.right, s.ambient->right);
-    const auto matched = stereo::MatchSegments(left->segments, right->segments, options, matcher);
-    std::vector<stereo::SegmentPairIndex> pairs;
-    for (const auto& p : matched->pairs) pairs.push_back({p.left, p.right});
-    const auto polylines =
-        stereo::TriangulatePairs(left->segments, right->segments, pairs, s.left.P, s.right.P);
-    points = 0;
-    for (const auto& p : polylines) points += p.points.size();
+    const auto frame = stereo::Perceive(s, options);
+    points = frame->points();
+    blobs = frame->segmentation.blobs.size();
     benchmark::DoNotOptimize(points);
   }
-  state.SetLabel(stereo::MatcherName(matcher));
+  state.SetLabel(stereo::MatcherName(options.matcher));
   state.counters["points"] = static_cast<double>(points);
+  state.counters["blobs"] = static_cast<double>(blobs);
   SetPixels(state);
 }
 BENCHMARK(BM_PerceptionFrame)
@@ -110,6 +105,36 @@ BENCHMARK(BM_PerceptionFrame)
     ->Arg(static_cast<int>(stereo::Matcher::kAssignment))
     ->Arg(static_cast<int>(stereo::Matcher::kOrdered))
     ->Unit(benchmark::kMicrosecond);
+
+// The stages after extraction, one at a time, on the frame's own segments (pipeline defaults).
+void BM_FrameStage(benchmark::State& state) {
+  const stereo::Scene& s = Pair();
+  static const auto stripes = stereo::ExtractScene(s);
+  stereo::PerceptionOptions options;
+  const auto frame = stereo::RecoverScene(s, *stripes, options);
+  std::vector<stereo::SegmentPairIndex> pairs;
+  for (const auto& p : frame->matched.pairs) pairs.push_back({p.left, p.right});
+  stereo::SegmentationOptions seg = options.segmentation;
+  seg.table_z = s.table_z;
+  const int stage = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    if (stage == 0) {
+      auto m = stereo::MatchSegments(stripes->left.segments, stripes->right.segments, frame->match,
+                                     options.matcher);
+      benchmark::DoNotOptimize(m->pairs.data());
+    } else if (stage == 1) {
+      auto t = stereo::TriangulatePairs(stripes->left.segments, stripes->right.segments, pairs,
+                                        s.left.P, s.right.P);
+      benchmark::DoNotOptimize(t.data());
+    } else {
+      auto b = stereo::SegmentObjects(frame->polylines, seg);
+      benchmark::DoNotOptimize(b->blobs.data());
+    }
+  }
+  state.SetLabel(stage == 0 ? "matching (ordered)" : stage == 1 ? "triangulation" : "segmentation");
+  state.counters["points"] = static_cast<double>(frame->points());
+}
+BENCHMARK(BM_FrameStage)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 // OpenCV's block matchers, one thread, on the same stripe pair.
 void RunOpenCvMatcher(benchmark::State& state, cv::StereoMatcher& matcher) {

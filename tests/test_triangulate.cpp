@@ -111,4 +111,42 @@ TEST(Triangulate, TruthPairsGiveTheRenderedSurfacePoints) {
   EXPECT_GT(checked, 3000);
 }
 
+TEST(Triangulate, RectifiedRowsGiveTheGeneralLinearSolution) {
+  // On a rectified pair TriangulatePairs takes the 4x4 reprojection path; each point must equal
+  // TriangulatePoint's linear solution for the same pixels. On a pair that is not rectified the
+  // general path is taken, and the points are TriangulatePoint's too.
+  std::mt19937 engine(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix3d K;
+  K << 700, 0, 320, 0, 700, 243, 0, 0, 1;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(2.3, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
+  const Eigen::Vector3d c(0.1, -0.4, 0.8);
+  const Matrix34d rectified_left = stereo::ComposeProjection(K, R, -R * c);
+  const Matrix34d rectified_right =
+      stereo::ComposeProjection(K, R, -R * c - Eigen::Vector3d(0.12, 0.0, 0.0));
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Matrix34d skewed_right = stereo::ComposeProjection(
+      K, tilt * R, -tilt * R * (c + R.transpose() * Eigen::Vector3d(0.12, 0.0, 0.0)));
+  for (const Matrix34d* right_P : {&rectified_right, &skewed_right}) {
+    std::vector<stereo::StripeSegment> left(1), right(1);
+    left[0].y_first = right[0].y_first = 100;
+    for (int i = 0; i < 50; ++i) {
+      left[0].x.push_back(static_cast<float>(300 + 20 * u(engine)));
+      right[0].x.push_back(static_cast<float>(left[0].x.back() - 60 - 10 * u(engine)));
+    }
+    const std::vector<stereo::SegmentPairIndex> pairs{{0, 0}};
+    const auto polylines = stereo::TriangulatePairs(left, right, pairs, rectified_left, *right_P);
+    ASSERT_EQ(polylines.size(), 1u);
+    ASSERT_EQ(polylines[0].points.size(), 50u);
+    for (int i = 0; i < 50; ++i) {
+      const double y = 100 + i;
+      const auto p = stereo::TriangulatePoint(rectified_left, {left[0].x[i], y}, *right_P,
+                                              {right[0].x[i], y});
+      ASSERT_TRUE(p.has_value());
+      EXPECT_LT((polylines[0].points[i] - p->point_in_world).norm(), 1e-9);
+    }
+  }
+}
+
 }  // namespace

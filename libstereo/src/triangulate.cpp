@@ -1,9 +1,11 @@
 // Linear triangulation by the normal equations of the 4x3 system (a 3x3 solve per point, no
-// SVD), with an optional Gauss-Newton refinement of the reprojection error.
+// SVD), with an optional Gauss-Newton refinement of the reprojection error; for the rows of a
+// rectified pair, the same linear solution through one 4x4 reprojection matrix.
 #include "stereo/triangulate.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <optional>
 
 namespace stereo {
 namespace {
@@ -19,6 +21,36 @@ bool Reproject(const Matrix34d& P, const Eigen::Vector2d& pixel, const Eigen::Ve
   J.row(0) = (P.block<1, 3>(0, 0) - (h.x() / w) * P.block<1, 3>(2, 0)) / w;
   J.row(1) = (P.block<1, 3>(1, 0) - (h.y() / w) * P.block<1, 3>(2, 0)) / w;
   return true;
+}
+
+// For a rectified pair (the right matrix equal to the left one but for its first row, once both
+// are scaled alike) a pixel pair on one row, (x, y) and (x - d, y), is the world point
+// Q (x, y, d, 1) in homogeneous coordinates, where Q inverts the rows (P_l0, P_l1, P_l0 - P_r0,
+// P_l2): three equations for three unknowns, met exactly, so it is the linear solution itself at
+// a 4x4 product per point. Empty when the pair is not rectified or Q does not exist.
+struct Reprojection {
+  Eigen::Matrix4d Q;
+  Eigen::Vector4d depth_row;  // P_l2: a point is in front of the cameras when depth_row . X > 0
+};
+
+std::optional<Reprojection> RectifiedReprojection(const Matrix34d& P_left, const Matrix34d& P_right) {
+  const double scale_l = P_left.block<1, 3>(2, 0).norm();
+  const double scale_r = P_right.block<1, 3>(2, 0).norm();
+  if (!(scale_l > 0.0) || !(scale_r > 0.0)) return std::nullopt;
+  const Matrix34d L = P_left / scale_l;
+  const Matrix34d R = P_right / scale_r;
+  const double size = L.norm();
+  if ((L.row(1) - R.row(1)).norm() > 1e-9 * size || (L.row(2) - R.row(2)).norm() > 1e-9 * size) {
+    return std::nullopt;
+  }
+  Eigen::Matrix4d H;
+  H.row(0) = L.row(0);
+  H.row(1) = L.row(1);
+  H.row(2) = L.row(0) - R.row(0);
+  H.row(3) = L.row(2);
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(H);
+  if (!lu.isInvertible()) return std::nullopt;
+  return Reprojection{lu.inverse(), L.row(2).transpose()};
 }
 
 }  // namespace
@@ -74,6 +106,34 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
                                              bool refine) {
   std::vector<StripePolyline> polylines;
   polylines.reserve(pairs.size());
+  const auto fast = refine ? std::nullopt : RectifiedReprojection(P_left, P_right);
+  if (fast) {
+    const Eigen::Matrix4d& Q = fast->Q;
+    for (const SegmentPairIndex& pair : pairs) {
+      const StripeSegment& l = left[pair.left];
+      const StripeSegment& r = right[pair.right];
+      const int y0 = std::max(l.y_first, r.y_first), y1 = std::min(l.y_last(), r.y_last());
+      if (y1 < y0) continue;
+      StripePolyline polyline;
+      polyline.left = pair.left;
+      polyline.right = pair.right;
+      polyline.y_first = y0;
+      polyline.points.reserve(y1 - y0 + 1);
+      for (int y = y0; y <= y1; ++y) {
+        const double x = l.x_at(y);
+        const Eigen::Vector4d h = Q * Eigen::Vector4d(x, y, x - r.x_at(y), 1.0);
+        if (!(h.w() != 0.0)) break;
+        const Eigen::Vector3d X = h.head<3>() / h.w();
+        if (!(fast->depth_row.head<3>().dot(X) + fast->depth_row.w() > 0.0) || !X.allFinite()) {
+          break;  // a row behind the cameras ends the polyline, as below
+        }
+        polyline.points.push_back(X);
+      }
+      if (polyline.points.empty()) continue;
+      polylines.push_back(std::move(polyline));  // rms_reprojection_px: 0, the rows are met
+    }
+    return polylines;
+  }
   for (const SegmentPairIndex& pair : pairs) {
     const StripeSegment& l = left[pair.left];
     const StripeSegment& r = right[pair.right];
