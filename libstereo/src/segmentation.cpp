@@ -1,8 +1,9 @@
-// Euclidean clustering on a hash grid with union-find, then a footprint rectangle per cluster.
+// Euclidean clustering on a sorted grid with union-find, then a footprint rectangle per cluster.
 #include "stereo/segmentation.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -27,9 +28,108 @@ class UnionFind {
   std::vector<int> parent_;
 };
 
-std::int64_t CellKey(int x, int y, int z) {
-  return (static_cast<std::int64_t>(x) * 73856093) ^ (static_cast<std::int64_t>(y) * 19349663) ^
-         (static_cast<std::int64_t>(z) * 83492791);
+// A grid cell's integer coordinates packed into one sortable key (21 bits each: the points lie
+// within max_range_m of the origin, a few hundred cells either way).
+std::int64_t CellKey(std::int64_t x, std::int64_t y, std::int64_t z) {
+  constexpr std::int64_t kOffset = 1 << 20;
+  return ((x + kOffset) << 42) | ((y + kOffset) << 21) | (z + kOffset);
+}
+
+// Euclidean clustering of `points` (two points closer than r are one cluster; `previous[i]`, when
+// >= 0, is a point i may also be joined to directly) on a grid of cells of side r / sqrt(3),
+// whose points all lie within r of each other and so are joined without a test. Two neighbouring
+// cells (within two cells, boxes closer than r) are compared point by point only while they are
+// still in different clusters, so that a dense surface costs a few tests per cell rather than per
+// point pair. Cells are found through a dense index over the points' bounding box (a sorted key
+// list when the box is too large). Returns, for each point, its cluster's representative.
+std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& previous,
+                         double r) {
+  const int n = static_cast<int>(points.size());
+  if (n == 0) return {};
+  const double side = r / std::sqrt(3.0), r2 = r * r;
+  std::vector<Eigen::Vector3i> at(n);
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+  for (int i = 0; i < n; ++i) {
+    at[i] = (points[i] / side).array().floor().cast<int>();
+    lo = lo.cwiseMin(at[i]);
+    hi = hi.cwiseMax(at[i]);
+  }
+  // Cells in key order: points sorted by packed cell coordinates.
+  std::vector<std::pair<std::int64_t, int>> order(n);
+  for (int i = 0; i < n; ++i) order[i] = {CellKey(at[i].x(), at[i].y(), at[i].z()), i};
+  std::sort(order.begin(), order.end());
+  std::vector<int> begin, cell_of(n);
+  std::vector<std::int64_t> keys;
+  for (int k = 0; k < n; ++k) {
+    if (k == 0 || order[k].first != order[k - 1].first) {
+      begin.push_back(k);
+      keys.push_back(order[k].first);
+    }
+    cell_of[order[k].second] = static_cast<int>(keys.size()) - 1;
+  }
+  const int cells = static_cast<int>(keys.size());
+  begin.push_back(n);
+  // The dense index: 2 cells of padding on every side so that neighbours need no bounds test.
+  const Eigen::Vector3i dims = (hi - lo).array() + 5;
+  const std::int64_t volume = std::int64_t{dims.x()} * dims.y() * dims.z();
+  std::vector<int> dense;
+  if (volume <= (std::int64_t{1} << 21)) {
+    dense.assign(static_cast<std::size_t>(volume), -1);
+    for (int c = 0; c < cells; ++c) {
+      const Eigen::Vector3i g = at[order[begin[c]].second] - lo + Eigen::Vector3i::Constant(2);
+      dense[(std::int64_t{g.x()} * dims.y() + g.y()) * dims.z() + g.z()] = c;
+    }
+  }
+  auto find_cell = [&](const Eigen::Vector3i& g) {
+    if (!dense.empty()) {
+      const Eigen::Vector3i d = g - lo + Eigen::Vector3i::Constant(2);
+      return dense[(std::int64_t{d.x()} * dims.y() + d.y()) * dims.z() + d.z()];
+    }
+    const std::int64_t key = CellKey(g.x(), g.y(), g.z());
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+    return it != keys.end() && *it == key ? static_cast<int>(it - keys.begin()) : -1;
+  };
+  UnionFind sets(cells);
+  for (int i = 0; i < n; ++i) {
+    if (previous[i] >= 0 && (points[i] - points[previous[i]]).squaredNorm() < r2) {
+      sets.Join(cell_of[i], cell_of[previous[i]]);
+    }
+  }
+  // Neighbour offsets: the later half of the 5 x 5 x 5 block whose boxes come within r.
+  std::vector<Eigen::Vector3i> offsets;
+  for (int dx = -2; dx <= 2; ++dx) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dz = -2; dz <= 2; ++dz) {
+        if (dx < 0 || (dx == 0 && (dy < 0 || (dy == 0 && dz <= 0)))) continue;
+        auto gap = [side](int d) { return std::max(0, std::abs(d) - 1) * side; };
+        if (gap(dx) * gap(dx) + gap(dy) * gap(dy) + gap(dz) * gap(dz) < r2) {
+          offsets.emplace_back(dx, dy, dz);
+        }
+      }
+    }
+  }
+  for (int c = 0; c < cells; ++c) {
+    const Eigen::Vector3i& here = at[order[begin[c]].second];
+    for (const Eigen::Vector3i& offset : offsets) {
+      const int other = find_cell(here + offset);
+      if (other < 0 || sets.Find(c) == sets.Find(other)) continue;
+      bool near = false;
+      for (int a = begin[c]; a < begin[c + 1] && !near; ++a) {
+        const Eigen::Vector3d& p = points[order[a].second];
+        for (int b = begin[other]; b < begin[other + 1]; ++b) {
+          if ((p - points[order[b].second]).squaredNorm() < r2) {
+            near = true;
+            break;
+          }
+        }
+      }
+      if (near) sets.Join(c, other);
+    }
+  }
+  std::vector<int> root(n);
+  for (int i = 0; i < n; ++i) root[i] = sets.Find(cell_of[i]);
+  return root;
 }
 
 }  // namespace
@@ -76,35 +176,11 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   }
   out.labels.assign(flat, -1);
   const int n = static_cast<int>(points.size());
-  UnionFind sets(n);
-  const double r = options.cluster_radius_m, r2 = r * r;
-  auto cell = [r](double v) { return static_cast<int>(std::floor(v / r)); };
-  std::unordered_map<std::int64_t, std::vector<int>> grid;
-  grid.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    grid[CellKey(cell(points[i].x()), cell(points[i].y()), cell(points[i].z()))].push_back(i);
-  }
-  for (int i = 0; i < n; ++i) {
-    if (previous[i] >= 0 && (points[i] - points[previous[i]]).squaredNorm() < r2) {
-      sets.Join(i, previous[i]);
-    }
-    const int cx = cell(points[i].x()), cy = cell(points[i].y()), cz = cell(points[i].z());
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(CellKey(cx + dx, cy + dy, cz + dz));
-          if (it == grid.end()) continue;
-          for (const int j : it->second) {
-            if (j > i && (points[i] - points[j]).squaredNorm() < r2) sets.Join(i, j);
-          }
-        }
-      }
-    }
-  }
+  const std::vector<int> root = Cluster(points, previous, options.cluster_radius_m);
   std::unordered_map<int, std::vector<int>> clusters;
-  for (int i = 0; i < n; ++i) clusters[sets.Find(i)].push_back(i);
+  for (int i = 0; i < n; ++i) clusters[root[i]].push_back(i);
   std::vector<std::vector<int>> kept;
-  for (auto& [root, members] : clusters) {
+  for (auto& [representative, members] : clusters) {
     if (static_cast<int>(members.size()) >= options.min_points) kept.push_back(std::move(members));
   }
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {
