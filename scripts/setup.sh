@@ -10,6 +10,7 @@ packages=(
   build-essential cmake ninja-build ccache git pkg-config clang libclang-rt-14-dev
   # libraries
   libopencv-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
+  libpcl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

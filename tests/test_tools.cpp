@@ -224,11 +224,12 @@ TEST_F(SceneViewTest, BadScenesExitTwoNamingTheFile) {
 
 TEST_F(SceneViewTest, StripeMatchWritesTheDatasetMdJson) {
   // stripe-match on a rendered scene: exit 0, JSON with segments.left/right and pairs (left,
-  // right, penalty) naming segment ids, a PLY with a point count, a score against truth.
-  const fs::path json = tmp_ / "match.json", ply = tmp_ / "points.ply";
+  // right, penalty) naming segment ids, PLY and PCD files (PCL's) holding as many points as
+  // the JSON counts, a score against truth.
+  const fs::path json = tmp_ / "match.json", ply = tmp_ / "points.ply", pcd = tmp_ / "points.pcd";
   const ToolRun run =
       Match("'" + scene_.string() + "' --matcher ordered --epipolar overlap --json '" +
-                json.string() + "' --ply '" + ply.string() + "'",
+                json.string() + "' --ply '" + ply.string() + "' --pcd '" + pcd.string() + "'",
             tmp_.path());
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_TRUE(Contains(run.out, "pair precision"));
@@ -242,7 +243,10 @@ TEST_F(SceneViewTest, StripeMatchWritesTheDatasetMdJson) {
     EXPECT_TRUE(blob.contains("id") && blob.contains("centroid") && blob.contains("yaw") &&
                 blob.contains("size") && blob.contains("points"));
   }
-  EXPECT_TRUE(Contains(*stereo::ReadTextFile(ply), "element vertex"));
+  const std::string points = std::to_string(parsed["points"].get<long>());
+  EXPECT_TRUE(Contains(*stereo::ReadTextFile(ply), "element vertex " + points + "\n"));
+  EXPECT_TRUE(Contains(*stereo::ReadTextFile(pcd), "\nPOINTS " + points + "\n"));
+  EXPECT_TRUE(Contains(*stereo::ReadTextFile(pcd), "FIELDS x y z label"));
 }
 
 TEST_F(SceneViewTest, StripeMatchBadArgumentsExitTwo) {
@@ -251,7 +255,9 @@ TEST_F(SceneViewTest, StripeMatchBadArgumentsExitTwo) {
   for (const std::string& args :
        {"'" + scene_.string() + "' --matcher nope", "'" + scene_.string() + "' --weights 0.5,0.5",
         "'" + scene_.string() + "' --weights 0.3,nan,0.4", "'" + (tmp_ / "absent").string() + "'",
-        "'" + scene_.string() + "' --epipolar sideways"}) {
+        "'" + scene_.string() + "' --epipolar sideways",
+        "'" + scene_.string() + "' --ply '" + (tmp_ / "cloud.txt").string() + "'",
+        "'" + scene_.string() + "' --pcd '" + (tmp_ / "no-folder" / "c.pcd").string() + "'"}) {
     const ToolRun run = Match(args + " --json '" + json.string() + "'", tmp_.path());
     EXPECT_EQ(run.code, 2) << args << ": " << run.err;
     EXPECT_EQ(Lines(run.err), 1) << args << ": " << run.err;

@@ -141,8 +141,8 @@ TEST(Triangulate, RectifiedRowsGiveTheGeneralLinearSolution) {
     ASSERT_EQ(polylines[0].points.size(), 50u);
     for (int i = 0; i < 50; ++i) {
       const double y = 100 + i;
-      const auto p = stereo::TriangulatePoint(rectified_left, {left[0].x[i], y}, *right_P,
-                                              {right[0].x[i], y});
+      const auto p =
+          stereo::TriangulatePoint(rectified_left, {left[0].x[i], y}, *right_P, {right[0].x[i], y});
       ASSERT_TRUE(p.has_value());
       EXPECT_LT((polylines[0].points[i] - p->point_in_world).norm(), 1e-9);
     }

@@ -13,8 +13,19 @@ function(hmi_add_tool name)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
+# PCL's PLY and PCD writers, in one translation unit of their own (PCL's headers are slow to
+# compile); PCL's config needs the C language enabled (it finds MPI through VTK).
+find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+add_library(point_cloud_io STATIC common/point_cloud.cpp)
+target_include_directories(point_cloud_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(point_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(point_cloud_io PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(point_cloud_io PUBLIC stereo::stereo PRIVATE ${PCL_LIBRARIES})
+hmi_project_target(point_cloud_io)
+
 find_package(Threads REQUIRED)
 hmi_add_tool(stripe-synth synth::synth stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
 hmi_add_tool(scene-view stereo::stereo opencv_imgproc opencv_imgcodecs)
-hmi_add_tool(stripe-match stereo::stereo opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+hmi_add_tool(stripe-match stereo::stereo point_cloud_io opencv_imgproc opencv_imgcodecs
+  nlohmann_json::nlohmann_json)
 hmi_add_tool(stripe-eval stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)

@@ -42,8 +42,8 @@ std::int64_t CellKey(std::int64_t x, std::int64_t y, std::int64_t z) {
 // still in different clusters, so that a dense surface costs a few tests per cell rather than per
 // point pair. Cells are found through a dense index over the points' bounding box (a sorted key
 // list when the box is too large). Returns, for each point, its cluster's representative.
-std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& previous,
-                         double r) {
+std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<int>& previous, double r) {
   const int n = static_cast<int>(points.size());
   if (n == 0) return {};
   const double side = r / std::sqrt(3.0), r2 = r * r;

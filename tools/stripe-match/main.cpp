@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
 #include "common/perception_flags.hpp"
 #include "common/picture.hpp"
+#include "common/point_cloud.hpp"
 #include "common/tool.hpp"
 #include "stereo/file_io.hpp"
 #include "stereo/match.hpp"
@@ -76,19 +76,35 @@ int main(int argc, char** argv) {
       "  e.g. stripe-match datasets/samples/put-that-there --json /tmp/ptt.json "
       "--overlay /tmp/ptt.png",
       kTool};
-  fs::path scene_folder, json_out, ply_out, overlay_out;
+  fs::path scene_folder, json_out, ply_out, pcd_out, overlay_out;
   std::string matcher_name = "ordered";
   tools::PerceptionFlags flags;
   app.add_option("scene", scene_folder, "scene folder (stripe-scene/1)")->required();
   app.add_option("--matcher", matcher_name, "paper | assignment | ordered")->capture_default_str();
   tools::AddPerceptionFlags(app, flags);
   app.add_option("--json", json_out, "write segments, pairs, blobs and timing here");
-  app.add_option("--ply", ply_out, "write the triangulated points here (ASCII PLY)");
+  app.add_option("--ply", ply_out, "write the triangulated points here (binary PLY, PCL)")
+      ->check([](const std::string& v) {
+        return fs::path(v).extension() == ".ply" ? "" : "--ply wants a file ending in .ply";
+      });
+  app.add_option("--pcd", pcd_out, "write the triangulated points here (binary PCD, PCL)")
+      ->check([](const std::string& v) {
+        return fs::path(v).extension() == ".pcd" ? "" : "--pcd wants a file ending in .pcd";
+      });
   app.add_option("--overlay", overlay_out, "write a picture of the segments and pairs here");
   if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
 
   const auto matcher = stereo::ParseMatcher(matcher_name);
   if (!matcher) return tools::BadInput(kTool, "--matcher: " + matcher.error().message);
+  // Every output's folder must exist before anything is written: no run leaves some outputs
+  // written and others not.
+  for (const fs::path& out : {json_out, ply_out, pcd_out, overlay_out}) {
+    const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!out.empty() && !fs::is_directory(folder)) {
+      return tools::BadInput(kTool,
+                             out.string() + ": the folder " + folder.string() + " does not exist");
+    }
+  }
   auto parsed = tools::PerceptionOptionsFrom(flags);
   if (!parsed) return tools::BadInput(kTool, parsed.error().message);
   stereo::PerceptionOptions perception_options = *parsed;
@@ -174,16 +190,9 @@ int main(int argc, char** argv) {
       return tools::BadInput(kTool, w.error().message);
     }
   }
-  if (!ply_out.empty()) {
-    std::ostringstream ply;
-    ply << "ply\nformat ascii 1.0\ncomment stripe-match " << scene_folder.string()
-        << "\nelement vertex " << points
-        << "\nproperty float x\nproperty float y\nproperty float z\n"
-        << "end_header\n";
-    for (const auto& p : polylines) {
-      for (const auto& v : p.points) ply << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-    }
-    if (auto w = stereo::WriteFileAtomically(ply_out, ply.str()); !w) {
+  for (const fs::path& cloud_out : {ply_out, pcd_out}) {
+    if (cloud_out.empty()) continue;
+    if (auto w = tools::WritePointCloud(cloud_out, polylines, segmentation->labels); !w) {
       return tools::BadInput(kTool, w.error().message);
     }
   }
