@@ -27,9 +27,10 @@ struct SegmentationOptions {
   double table_z = 0.0;          // world Z of the table top, metres
   double above_table_m = 0.006;  // points lower than this above the table are the table
   // Two points closer than this are one object. It must exceed the spacing of neighbouring
-  // stripes on a surface (about 2 cm at 1 m for the renderer's projector), or every stripe is
-  // an object of its own.
-  double cluster_radius_m = 0.03;
+  // stripes on a surface (about 2 cm at 1 m for the renderer's projector, over 3 cm on the far
+  // side of a cylinder 1.3 m away), or an object falls apart stripe by stripe. On the
+  // 100-scene tuning set 3.5 cm splits 5 objects of 458 and merges 10, against 25 and 7 at 3 cm.
+  double cluster_radius_m = 0.035;
   double max_range_m = 3.0;  // points farther from the origin are dropped as outliers
   int min_points = 40;       // smaller clusters are noise
 
