@@ -198,6 +198,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   std::vector<Active> active, next;
   std::vector<StripeSegment> done;
   std::vector<float> smoothed;
+  std::vector<double> prefix;
 
   // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
   // but is kept only if one of them reaches strong_factor times it; chains of noise peaks
@@ -220,12 +221,15 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     if (options.smooth_rows > 0 && act.length > 2) {
       std::vector<float>& x = segment.x;
       smoothed.assign(x.begin(), x.end());
-      const int n = act.length;
+      const int n = act.length, k = options.smooth_rows;
+      // Prefix sums (in double, so that a long segment's sum loses nothing): the mean of rows
+      // i - half .. i + half is one difference.
+      prefix.resize(n + 1);
+      prefix[0] = 0.0;
+      for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
       for (int i = 0; i < n; ++i) {
-        const int half = std::min({options.smooth_rows, i, n - 1 - i});
-        float sum = 0.0f;
-        for (int j = i - half; j <= i + half; ++j) sum += x[j];
-        smoothed[i] = sum / static_cast<float>(2 * half + 1);
+        const int half = std::min({k, i, n - 1 - i});
+        smoothed[i] = static_cast<float>((prefix[i + half + 1] - prefix[i - half]) / (2 * half + 1));
       }
       x.swap(smoothed);
     }
