@@ -11,6 +11,7 @@ hmi_library(stereo
   src/match_score.cpp
   src/perception.cpp
   src/perception_score.cpp
+  src/rectify.cpp
   src/scene.cpp
   src/scene_folder.cpp
   src/segmentation.cpp
@@ -20,4 +21,4 @@ hmi_library(stereo
 )
 target_link_libraries(stereo
   PUBLIC Eigen3::Eigen opencv_core
-  PRIVATE opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)

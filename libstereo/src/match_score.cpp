@@ -16,29 +16,62 @@ PairScore& PairScore::operator+=(const PairScore& other) {
   return *this;
 }
 
-std::vector<int> FollowedTruth(std::span<const StripeSegment> extracted,
-                               std::span<const TruthSegment> truth,
-                               const MatchScoreOptions& options) {
-  // Truth crossings by row: (x, id).
-  std::map<int, std::vector<std::pair<double, int>>> rows;
+namespace {
+
+// Truth crossings by row, sorted by x: (x, id).
+using RowIndex = std::map<int, std::vector<std::pair<double, int>>>;
+
+RowIndex IndexRows(std::span<const TruthSegment> truth) {
+  RowIndex rows;
   for (const TruthSegment& t : truth) {
     for (std::size_t i = 0; i < t.x.size(); ++i) {
       rows[t.y_first + static_cast<int>(i)].push_back({t.x[i], t.id});
     }
   }
+  for (auto& [y, crossings] : rows) std::sort(crossings.begin(), crossings.end());
+  return rows;
+}
+
+// The truth segment crossing row y nearest to x within the tolerance, or -1.
+int TruthAt(const RowIndex& rows, int y, double x, double tolerance) {
+  const auto it = rows.find(y);
+  if (it == rows.end()) return -1;
+  const auto& c = it->second;
+  auto at = std::lower_bound(c.begin(), c.end(), std::pair<double, int>{x, -1});
+  int id = -1;
+  double best = tolerance;
+  for (auto k = at; k != c.end() && k->first - x <= best; ++k) {
+    if (k->first - x <= best) best = k->first - x, id = k->second;
+  }
+  for (auto k = at; k != c.begin();) {
+    --k;
+    if (x - k->first > best) break;
+    if (x - k->first < best || id < 0) best = x - k->first, id = k->second;
+  }
+  return id;
+}
+
+// TruthAt for the extracted pixel (x, y), taken into the truth's image first.
+int TruthAtPixel(const RowIndex& rows, const PixelMap& to_truth, int y, double x,
+                 double tolerance) {
+  if (!to_truth) return TruthAt(rows, y, x, tolerance);
+  const Eigen::Vector2d p = to_truth(x, y);
+  if (!p.allFinite()) return -1;
+  return TruthAt(rows, static_cast<int>(std::lround(p.y())), p.x(), tolerance);
+}
+
+}  // namespace
+
+std::vector<int> FollowedTruth(std::span<const StripeSegment> extracted,
+                               std::span<const TruthSegment> truth,
+                               const MatchScoreOptions& options, const PixelMap& to_truth) {
+  const RowIndex rows = IndexRows(truth);
   std::vector<int> follows;
   follows.reserve(extracted.size());
   for (const StripeSegment& s : extracted) {
     std::unordered_map<int, int> votes;
     for (int i = 0; i < s.length(); ++i) {
-      const auto it = rows.find(s.y_first + i);
-      if (it == rows.end()) continue;
-      double best = options.tolerance_px;
-      int id = -1;
-      for (const auto& [x, truth_id] : it->second) {
-        const double distance = std::abs(x - s.x[i]);
-        if (distance <= best) best = distance, id = truth_id;
-      }
+      const int id = TruthAtPixel(rows, to_truth, s.y_first + i, s.x[i], options.tolerance_px);
       if (id >= 0) ++votes[id];
     }
     int chosen = -1, most = 0;
@@ -83,46 +116,14 @@ PairScore ScorePairs(std::span<const PredictedPair> predicted, std::span<const i
 
 namespace {
 
-// Truth crossings by row, sorted by x: (x, id).
-using RowIndex = std::map<int, std::vector<std::pair<double, int>>>;
-
-RowIndex IndexRows(std::span<const TruthSegment> truth) {
-  RowIndex rows;
-  for (const TruthSegment& t : truth) {
-    for (std::size_t i = 0; i < t.x.size(); ++i) {
-      rows[t.y_first + static_cast<int>(i)].push_back({t.x[i], t.id});
-    }
-  }
-  for (auto& [y, crossings] : rows) std::sort(crossings.begin(), crossings.end());
-  return rows;
-}
-
-// The truth segment crossing row y nearest to x within the tolerance, or -1.
-int TruthAt(const RowIndex& rows, int y, double x, double tolerance) {
-  const auto it = rows.find(y);
-  if (it == rows.end()) return -1;
-  const auto& c = it->second;
-  auto at = std::lower_bound(c.begin(), c.end(), std::pair<double, int>{x, -1});
-  int id = -1;
-  double best = tolerance;
-  for (auto k = at; k != c.end() && k->first - x <= best; ++k) {
-    if (k->first - x <= best) best = k->first - x, id = k->second;
-  }
-  for (auto k = at; k != c.begin();) {
-    --k;
-    if (x - k->first > best) break;
-    if (x - k->first < best || id < 0) best = x - k->first, id = k->second;
-  }
-  return id;
-}
-
 // For each truth id, the rows on which some extracted segment lies on it.
 std::unordered_map<int, std::set<int>> RowsSeen(std::span<const StripeSegment> extracted,
-                                                const RowIndex& rows, double tolerance) {
+                                                const RowIndex& rows, const PixelMap& to_truth,
+                                                double tolerance) {
   std::unordered_map<int, std::set<int>> seen;
   for (const StripeSegment& s : extracted) {
     for (int i = 0; i < s.length(); ++i) {
-      const int id = TruthAt(rows, s.y_first + i, s.x[i], tolerance);
+      const int id = TruthAtPixel(rows, to_truth, s.y_first + i, s.x[i], tolerance);
       if (id >= 0) seen[id].insert(s.y_first + i);
     }
   }
@@ -150,8 +151,10 @@ RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSe
     const int hi = std::min(s.y_first + s.length(), t.y_first + t.length()) - 1;
     rows.clear();
     for (int y = lo; y <= hi; ++y) {
-      const int l = TruthAt(left_rows, y, s.x[y - s.y_first], options.tolerance_px);
-      const int r = TruthAt(right_rows, y, t.x[y - t.y_first], options.tolerance_px);
+      const int l = TruthAtPixel(left_rows, options.left_to_truth, y, s.x[y - s.y_first],
+                                 options.tolerance_px);
+      const int r = TruthAtPixel(right_rows, options.right_to_truth, y, t.x[y - t.y_first],
+                                 options.tolerance_px);
       if (l < 0 || r < 0 || true_pairs.count({l, r}) == 0) continue;
       rows.push_back({{l, r}, y});
       found[{l, r}].insert(y);
@@ -163,8 +166,8 @@ RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSe
     ++score.pairs.correct;
     for (const auto& [key, y] : rows) found_by_pairs[key].insert(y);
   }
-  const auto left_seen = RowsSeen(left, left_rows, options.tolerance_px);
-  const auto right_seen = RowsSeen(right, right_rows, options.tolerance_px);
+  const auto left_seen = RowsSeen(left, left_rows, options.left_to_truth, options.tolerance_px);
+  const auto right_seen = RowsSeen(right, right_rows, options.right_to_truth, options.tolerance_px);
   for (const auto& pair : true_pairs) {
     const auto sl = left_seen.find(pair.first), sr = right_seen.find(pair.second);
     if (sl == left_seen.end() || sr == right_seen.end()) continue;

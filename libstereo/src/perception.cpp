@@ -44,14 +44,30 @@ std::size_t Perception::points() const {
 
 Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const cv::Mat no_ambient;
-  auto left =
-      ExtractStripes(scene.stripes.left, scene.ambient ? scene.ambient->left : no_ambient, options);
+  SceneStripes out;
+  out.P_left = scene.left.P;
+  out.P_right = scene.right.P;
+  cv::Mat left_image = scene.stripes.left, right_image = scene.stripes.right;
+  cv::Mat left_ambient, right_ambient;
+  if (scene.ambient) left_ambient = scene.ambient->left, right_ambient = scene.ambient->right;
+  if (!IsRectified(scene)) {
+    auto rectification = ComputeRectification(scene);
+    if (!rectification) return Error{"rectification: " + rectification.error().message};
+    auto r = std::make_shared<const Rectification>(std::move(*rectification));
+    left_image = RectifyImage(*r, left_image, true);
+    right_image = RectifyImage(*r, right_image, false);
+    left_ambient = RectifyImage(*r, left_ambient, true);
+    right_ambient = RectifyImage(*r, right_ambient, false);
+    out.P_left = r->P_left;
+    out.P_right = r->P_right;
+    out.rectification = std::move(r);
+  }
+  auto left = ExtractStripes(left_image, left_ambient, options);
   if (!left) return Error{"left: " + left.error().message};
-  auto right = ExtractStripes(scene.stripes.right,
-                              scene.ambient ? scene.ambient->right : no_ambient, options);
+  auto right = ExtractStripes(right_image, right_ambient, options);
   if (!right) return Error{"right: " + right.error().message};
-  SceneStripes out{std::move(*left), std::move(*right), 0.0};
+  out.left = std::move(*left);
+  out.right = std::move(*right);
   out.extraction_ms = MillisecondsSince(t0);
   return out;
 }
@@ -61,14 +77,19 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
   if (auto v = options.Validate(); !v) return v.error();
   Perception out;
   out.match = options.match;
+  // The matrices of the images the segments come from (rectified ones, if ExtractScene
+  // rectified); stripes put together by hand without them use the scene's.
+  const bool given = !stripes.P_left.isZero() && !stripes.P_right.isZero();
+  const Matrix34d& P_left = given ? stripes.P_left : scene.left.P;
+  const Matrix34d& P_right = given ? stripes.P_right : scene.right.P;
   if (options.use_working_volume) {
-    auto window = WorkingVolumeDisparity(scene.left.P, scene.right.P, scene.table_z,
+    auto window = WorkingVolumeDisparity(P_left, P_right, scene.table_z,
                                          options.max_height_m, options.disparity_margin_px);
     if (!window) return window.error();
     out.match.disparity = *window;
   }
   if (options.table_first) {
-    auto plane = PlaneDisparity(scene.left.P, scene.right.P, scene.table_z);
+    auto plane = PlaneDisparity(P_left, P_right, scene.table_z);
     if (!plane) return plane.error();
     out.match.support.enabled = true;
     out.match.support.plane = *plane;
@@ -87,7 +108,7 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
   indices.reserve(out.matched.pairs.size());
   for (const auto& p : out.matched.pairs) indices.push_back({p.left, p.right});
   out.polylines = TriangulatePairs(stripes.left.segments, stripes.right.segments, indices,
-                                   scene.left.P, scene.right.P, options.refine_triangulation);
+                                   P_left, P_right, options.refine_triangulation);
   out.timing.triangulation_ms = MillisecondsSince(t2);
 
   const auto t3 = std::chrono::steady_clock::now();

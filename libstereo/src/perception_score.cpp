@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Geometry>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -132,46 +134,113 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
   return score;
 }
 
+namespace {
+
+// The x of a truth segment at the (fractional) row y, linearly between its rows; nothing off it.
+std::optional<double> TruthX(const TruthSegment& t, double y) {
+  const double i = y - t.y_first;
+  if (!(i >= 0.0) || i > static_cast<double>(t.x.size() - 1)) return std::nullopt;
+  const auto i0 = std::min(static_cast<std::size_t>(i), t.x.size() - 1);
+  if (i0 + 1 >= t.x.size()) return t.x[i0];
+  const double f = i - static_cast<double>(i0);
+  return (1.0 - f) * t.x[i0] + f * t.x[i0 + 1];
+}
+
+// The point of truth segment r on the epipolar line `line` (a, b, c: a x + b y + c = 0) nearest
+// to row `near_y`, searched within a few rows of it.
+std::optional<Eigen::Vector2d> OnEpipolarLine(const TruthSegment& r, const Eigen::Vector3d& line,
+                                              double near_y) {
+  const int centre = static_cast<int>(std::lround(near_y)) - r.y_first;
+  auto side = [&](int i) { return line.dot(Eigen::Vector3d(r.x[i], r.y_first + i, 1.0)); };
+  for (int reach = 0; reach <= 4; ++reach) {
+    for (const int i : {centre - reach, centre + reach - 1}) {
+      if (i < 0 || i + 1 >= static_cast<int>(r.x.size())) continue;
+      const double a = side(i), b = side(i + 1);
+      if ((a <= 0.0) == (b <= 0.0) && a != 0.0) continue;
+      const double f = a == b ? 0.0 : a / (a - b);
+      return Eigen::Vector2d((1.0 - f) * r.x[i] + f * r.x[i + 1], r.y_first + i + f);
+    }
+  }
+  return std::nullopt;
+}
+
+Eigen::Matrix3d Fundamental(const Matrix34d& P_left, const Matrix34d& P_right) {
+  // F = [e']_x P' P^+, e' = P' C (C the left centre).
+  const Eigen::Vector3d c = CameraCentre(P_left);
+  const Eigen::Vector3d e = P_right * c.homogeneous();
+  Eigen::Matrix3d cross;
+  cross << 0, -e.z(), e.y(), e.z(), 0, -e.x(), -e.y(), e.x(), 0;
+  const Eigen::Matrix<double, 4, 3> pinv =
+      P_left.transpose() * (P_left * P_left.transpose()).inverse();
+  return cross * P_right * pinv;
+}
+
+}  // namespace
+
 FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Perception& frame,
                       const SceneTruth& truth, const FrameScoreOptions& options) {
   FrameScore score;
-  const auto lf = FollowedTruth(stripes.left.segments, truth.segments_left, options.match);
-  const auto rf = FollowedTruth(stripes.right.segments, truth.segments_right, options.match);
+  MatchScoreOptions match = options.match;
+  const Rectification* rect = stripes.rectification.get();
+  if (rect != nullptr) {
+    match.left_to_truth = [rect](double x, double y) {
+      const cv::Point2d p = rect->LeftOriginal(x, y);
+      return Eigen::Vector2d(p.x, p.y);
+    };
+    match.right_to_truth = [rect](double x, double y) {
+      const cv::Point2d p = rect->RightOriginal(x, y);
+      return Eigen::Vector2d(p.x, p.y);
+    };
+  }
+  const auto lf =
+      FollowedTruth(stripes.left.segments, truth.segments_left, match, match.left_to_truth);
+  const auto rf =
+      FollowedTruth(stripes.right.segments, truth.segments_right, match, match.right_to_truth);
   std::vector<PredictedPair> predicted;
   predicted.reserve(frame.matched.pairs.size());
   for (const auto& p : frame.matched.pairs) predicted.push_back({p.left, p.right});
   const RowScore rows =
-      ScoreRows(stripes.left.segments, stripes.right.segments, predicted, truth, options.match);
+      ScoreRows(stripes.left.segments, stripes.right.segments, predicted, truth, match);
   score.pairs = rows.pairs;
   score.points = rows.points;
-  score.pairs_followed = ScorePairs(predicted, lf, rf, truth, options.match);
+  score.pairs_followed = ScorePairs(predicted, lf, rf, truth, match);
 
+  // 3D: each point of a pair whose sides follow one stripe on one surface (the same stripe and
+  // object: a true pair, or two pieces of one that extraction joined), where both of its pixels
+  // lie on those truth segments, against the triangulation (scene matrices, scene images) of
+  // the left truth point at the same image height and the right truth point on its epipolar
+  // line.
   std::set<std::pair<int, int>> true_pairs;
   for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
   std::unordered_map<int, const TruthSegment*> by_id;
   for (const auto* side : {&truth.segments_left, &truth.segments_right}) {
     for (const TruthSegment& t : *side) by_id[t.id] = &t;
   }
+  const Eigen::Matrix3d F = Fundamental(scene.left.P, scene.right.P);
+  auto original = [](const PixelMap& map, double x, double y) {
+    return map ? map(x, y) : Eigen::Vector2d(x, y);
+  };
   for (const StripePolyline& poly : frame.polylines) {
     const int tl = lf[poly.left], tr = rf[poly.right];
     if (tl < 0 || tr < 0) continue;
     const TruthSegment& l = *by_id.at(tl);
     const TruthSegment& r = *by_id.at(tr);
-    // Rows where the two followed truth segments are one stripe on one surface: the same
-    // stripe and object (a true pair, or two pieces of one that extraction joined).
     if (true_pairs.count({tl, tr}) == 0 && (l.stripe != r.stripe || l.object != r.object)) continue;
+    const StripeSegment& sl = stripes.left.segments[poly.left];
+    const StripeSegment& sr = stripes.right.segments[poly.right];
     for (std::size_t i = 0; i < poly.points.size(); ++i) {
       const int y = poly.y_first + static_cast<int>(i);
-      const int il = y - l.y_first, ir = y - r.y_first;
-      if (il < 0 || ir < 0 || il >= int(l.x.size()) || ir >= int(r.x.size())) continue;
-      const StripeSegment& sl = stripes.left.segments[poly.left];
-      const StripeSegment& sr = stripes.right.segments[poly.right];
-      if (std::abs(sl.x[y - sl.y_first] - l.x[il]) > options.match.tolerance_px ||
-          std::abs(sr.x[y - sr.y_first] - r.x[ir]) > options.match.tolerance_px) {
+      const Eigen::Vector2d pl = original(match.left_to_truth, sl.x[y - sl.y_first], y);
+      const Eigen::Vector2d pr = original(match.right_to_truth, sr.x[y - sr.y_first], y);
+      const auto xl = TruthX(l, pl.y()), xr = TruthX(r, pr.y());
+      if (!xl || !xr || std::abs(*xl - pl.x()) > match.tolerance_px ||
+          std::abs(*xr - pr.x()) > match.tolerance_px) {
         continue;  // this row's left or right point lies on another truth segment
       }
-      const auto reference =
-          TriangulatePoint(scene.left.P, {l.x[il], double(y)}, scene.right.P, {r.x[ir], double(y)});
+      const Eigen::Vector2d ul(*xl, pl.y());
+      const auto ur = OnEpipolarLine(r, F * ul.homogeneous(), pr.y());
+      if (!ur) continue;
+      const auto reference = TriangulatePoint(scene.left.P, ul, scene.right.P, *ur);
       if (!reference) continue;
       score.squared_error_3d_m2 += (poly.points[i] - reference->point_in_world).squaredNorm();
       ++score.points_3d;

@@ -9,6 +9,8 @@
 // from extraction. Pixel conventions as docs/conventions.md.
 #pragma once
 
+#include <Eigen/Core>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -17,15 +19,23 @@
 
 namespace stereo {
 
+// Where pixel (x, y) of an extracted image lies in the image the truth describes: the identity
+// (empty) when segments were extracted from the images as given, the way back through the
+// remap tables when they were extracted from rectified images (Rectification::LeftOriginal).
+using PixelMap = std::function<Eigen::Vector2d(double x, double y)>;
+
 struct MatchScoreOptions {
   double tolerance_px = 1.0;
   int min_rows = 5;
+  PixelMap left_to_truth;   // ScoreRows only; FollowedTruth takes the map of its side
+  PixelMap right_to_truth;
 };
 
 // For each extracted segment, the id of the truth segment it follows, or -1.
 std::vector<int> FollowedTruth(std::span<const StripeSegment> extracted,
                                std::span<const TruthSegment> truth,
-                               const MatchScoreOptions& options = {});
+                               const MatchScoreOptions& options = {},
+                               const PixelMap& to_truth = {});
 
 struct PairScore {
   int predicted = 0;

@@ -12,11 +12,13 @@
 // window is used as given (the paper's constant window, for instance).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "stereo/expected.hpp"
 #include "stereo/match.hpp"
+#include "stereo/rectify.hpp"
 #include "stereo/scene.hpp"
 #include "stereo/segmentation.hpp"
 #include "stereo/stripes.hpp"
@@ -54,7 +56,13 @@ struct PerceptionOptions {
 struct SceneStripes {
   StripeExtraction left;
   StripeExtraction right;
-  double extraction_ms = 0.0;  // both images
+  double extraction_ms = 0.0;  // both images, with the rectification when there was one
+  // The matrices of the images the segments come from: the scene's own, or the rectified ones.
+  Matrix34d P_left = Matrix34d::Zero();
+  Matrix34d P_right = Matrix34d::Zero();
+  // Set when the scene's rig was not rectified (stereo/rectify.hpp): the segments are in
+  // rectified pixels, and this takes them back to the scene's images.
+  std::shared_ptr<const Rectification> rectification;
 };
 
 struct PerceptionTiming {
@@ -76,8 +84,9 @@ struct Perception {
   std::size_t points() const;
 };
 
-// Both images' stripe segments (the ambient image subtracted where the scene has one). Errors
-// name the side ("left: ...").
+// Both images' stripe segments (the ambient image subtracted where the scene has one). A rig
+// whose rows are not epipolar lines, or whose lenses distort, is rectified first (both images
+// resampled; IsRectified). Errors name the side ("left: ...").
 Expected<SceneStripes> ExtractScene(const Scene& scene,
                                     const StripeExtractionOptions& options = {});
 
