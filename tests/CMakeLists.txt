@@ -46,4 +46,5 @@ foreach(suite test_match test_match_candidates test_match_accuracy test_match_pi
   hmi_add_test(${suite} SOURCES ${suite}.cpp LIBS stereo::stereo synth::synth)
 endforeach()
 hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)
+hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::synth opencv_core)
 hmi_add_test(test_segmentation SOURCES test_segmentation.cpp LIBS stereo::stereo)

@@ -83,8 +83,8 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
   const Matrix34d& P_left = given ? stripes.P_left : scene.left.P;
   const Matrix34d& P_right = given ? stripes.P_right : scene.right.P;
   if (options.use_working_volume) {
-    auto window = WorkingVolumeDisparity(P_left, P_right, scene.table_z,
-                                         options.max_height_m, options.disparity_margin_px);
+    auto window = WorkingVolumeDisparity(P_left, P_right, scene.table_z, options.max_height_m,
+                                         options.disparity_margin_px);
     if (!window) return window.error();
     out.match.disparity = *window;
   }
@@ -107,8 +107,8 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
   std::vector<SegmentPairIndex> indices;
   indices.reserve(out.matched.pairs.size());
   for (const auto& p : out.matched.pairs) indices.push_back({p.left, p.right});
-  out.polylines = TriangulatePairs(stripes.left.segments, stripes.right.segments, indices,
-                                   P_left, P_right, options.refine_triangulation);
+  out.polylines = TriangulatePairs(stripes.left.segments, stripes.right.segments, indices, P_left,
+                                   P_right, options.refine_triangulation);
   out.timing.triangulation_ms = MillisecondsSince(t2);
 
   const auto t3 = std::chrono::steady_clock::now();

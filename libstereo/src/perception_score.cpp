@@ -1,9 +1,11 @@
 #include "stereo/perception_score.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
+#include <functional>
 #include <numbers>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <set>
@@ -148,17 +150,38 @@ std::optional<double> TruthX(const TruthSegment& t, double y) {
 
 // The point of truth segment r on the epipolar line `line` (a, b, c: a x + b y + c = 0) nearest
 // to row `near_y`, searched within a few rows of it.
+// The pixel an ideal pinhole camera (P = K [R | t]) would see where the lens put (x, y): the
+// identity without distortion.
+using Undistort = std::function<Eigen::Vector2d(const Eigen::Vector2d&)>;
+
+Undistort UndistortOf(const CameraModel& camera) {
+  bool distorted = false;
+  if (camera.dist) {
+    for (const double k : *camera.dist) distorted = distorted || k != 0.0;
+  }
+  if (!distorted || !camera.K) return [](const Eigen::Vector2d& p) { return p; };
+  cv::Mat K(3, 3, CV_64F), D(1, 5, CV_64F);
+  for (int i = 0; i < 9; ++i) K.at<double>(i / 3, i % 3) = (*camera.K)(i / 3, i % 3);
+  for (int i = 0; i < 5; ++i) D.at<double>(i) = (*camera.dist)[i];
+  return [K, D](const Eigen::Vector2d& p) {
+    std::vector<cv::Point2d> in{{p.x(), p.y()}}, out;
+    cv::undistortPoints(in, out, K, D, cv::noArray(), K);
+    return Eigen::Vector2d(out[0].x, out[0].y);
+  };
+}
+
 std::optional<Eigen::Vector2d> OnEpipolarLine(const TruthSegment& r, const Eigen::Vector3d& line,
-                                              double near_y) {
+                                              double near_y, const Undistort& undistort) {
   const int centre = static_cast<int>(std::lround(near_y)) - r.y_first;
-  auto side = [&](int i) { return line.dot(Eigen::Vector3d(r.x[i], r.y_first + i, 1.0)); };
+  auto point = [&](int i) { return undistort(Eigen::Vector2d(r.x[i], r.y_first + i)); };
+  auto side = [&](int i) { return line.dot(point(i).homogeneous()); };
   for (int reach = 0; reach <= 4; ++reach) {
     for (const int i : {centre - reach, centre + reach - 1}) {
       if (i < 0 || i + 1 >= static_cast<int>(r.x.size())) continue;
       const double a = side(i), b = side(i + 1);
       if ((a <= 0.0) == (b <= 0.0) && a != 0.0) continue;
       const double f = a == b ? 0.0 : a / (a - b);
-      return Eigen::Vector2d((1.0 - f) * r.x[i] + f * r.x[i + 1], r.y_first + i + f);
+      return ((1.0 - f) * point(i) + f * point(i + 1)).eval();
     }
   }
   return std::nullopt;
@@ -209,7 +232,7 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
   // object: a true pair, or two pieces of one that extraction joined), where both of its pixels
   // lie on those truth segments, against the triangulation (scene matrices, scene images) of
   // the left truth point at the same image height and the right truth point on its epipolar
-  // line.
+  // line (both undistorted when the lenses distort).
   std::set<std::pair<int, int>> true_pairs;
   for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
   std::unordered_map<int, const TruthSegment*> by_id;
@@ -217,6 +240,8 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
     for (const TruthSegment& t : *side) by_id[t.id] = &t;
   }
   const Eigen::Matrix3d F = Fundamental(scene.left.P, scene.right.P);
+  const Undistort undistort_left = UndistortOf(scene.left);
+  const Undistort undistort_right = UndistortOf(scene.right);
   auto original = [](const PixelMap& map, double x, double y) {
     return map ? map(x, y) : Eigen::Vector2d(x, y);
   };
@@ -237,8 +262,8 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
           std::abs(*xr - pr.x()) > match.tolerance_px) {
         continue;  // this row's left or right point lies on another truth segment
       }
-      const Eigen::Vector2d ul(*xl, pl.y());
-      const auto ur = OnEpipolarLine(r, F * ul.homogeneous(), pr.y());
+      const Eigen::Vector2d ul = undistort_left(Eigen::Vector2d(*xl, pl.y()));
+      const auto ur = OnEpipolarLine(r, F * ul.homogeneous(), pr.y(), undistort_right);
       if (!ur) continue;
       const auto reference = TriangulatePoint(scene.left.P, ul, scene.right.P, *ur);
       if (!reference) continue;

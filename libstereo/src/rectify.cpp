@@ -51,7 +51,8 @@ cv::Point2d Lookup(const cv::Mat& map_x, const cv::Mat& map_y, double x, double 
   auto bilinear = [&](const cv::Mat& m) {
     const float* a = m.ptr<float>(y0);
     const float* b = m.ptr<float>(y0 + 1);
-    return (1 - fy) * ((1 - fx) * a[x0] + fx * a[x0 + 1]) + fy * ((1 - fx) * b[x0] + fx * b[x0 + 1]);
+    return (1 - fy) * ((1 - fx) * a[x0] + fx * a[x0 + 1]) +
+           fy * ((1 - fx) * b[x0] + fx * b[x0 + 1]);
   };
   return {bilinear(map_x), bilinear(map_y)};
 }

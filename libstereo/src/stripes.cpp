@@ -229,7 +229,8 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
       for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
       for (int i = 0; i < n; ++i) {
         const int half = std::min({k, i, n - 1 - i});
-        smoothed[i] = static_cast<float>((prefix[i + half + 1] - prefix[i - half]) / (2 * half + 1));
+        smoothed[i] =
+            static_cast<float>((prefix[i + half + 1] - prefix[i - half]) / (2 * half + 1));
       }
       x.swap(smoothed);
     }

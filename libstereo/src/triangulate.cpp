@@ -33,7 +33,8 @@ struct Reprojection {
   Eigen::Vector4d depth_row;  // P_l2: a point is in front of the cameras when depth_row . X > 0
 };
 
-std::optional<Reprojection> RectifiedReprojection(const Matrix34d& P_left, const Matrix34d& P_right) {
+std::optional<Reprojection> RectifiedReprojection(const Matrix34d& P_left,
+                                                  const Matrix34d& P_right) {
   const double scale_l = P_left.block<1, 3>(2, 0).norm();
   const double scale_r = P_right.block<1, 3>(2, 0).norm();
   if (!(scale_l > 0.0) || !(scale_r > 0.0)) return std::nullopt;

@@ -27,7 +27,7 @@ using PixelMap = std::function<Eigen::Vector2d(double x, double y)>;
 struct MatchScoreOptions {
   double tolerance_px = 1.0;
   int min_rows = 5;
-  PixelMap left_to_truth;   // ScoreRows only; FollowedTruth takes the map of its side
+  PixelMap left_to_truth;  // ScoreRows only; FollowedTruth takes the map of its side
   PixelMap right_to_truth;
 };
 
