@@ -15,10 +15,10 @@ out=build/demo
 mkdir -p "$out"
 echo "== the bundled sample scene"
 build/release/tools/scene-view datasets/samples/put-that-there --png "$out/put-that-there.png"
-echo "== perception on it: stripes in both images, segment matching, 3D"
-build/release/tools/stripe-match datasets/samples/put-that-there --matcher paper --conflict lower --epipolar overlap \
+echo "== perception on it: stripes in both images, segment matching, 3D, blobs"
+build/release/tools/stripe-match datasets/samples/put-that-there \
   --json "$out/put-that-there-match.json" --overlay "$out/put-that-there-match.png" \
-  --ply "$out/put-that-there.ply"
+  --ply "$out/put-that-there.ply" --pcd "$out/put-that-there.pcd"
 echo "== a new random scene"
 build/release/tools/stripe-synth --out "$out/random-1" --seed 1 --overwrite
 build/release/tools/scene-view "$out/random-1" --png "$out/random-1.png"
