@@ -66,7 +66,13 @@ double FrameScore::rms_3d_m() const {
   return points_3d > 0 ? std::sqrt(squared_error_3d_m2 / double(points_3d)) : 0.0;
 }
 
+double FrameScore::rms_1m_m() const {
+  return points_1m > 0 ? std::sqrt(squared_error_1m_m2 / double(points_1m)) : 0.0;
+}
+
 FrameScore& FrameScore::operator+=(const FrameScore& other) {
+  squared_error_1m_m2 += other.squared_error_1m_m2;
+  points_1m += other.points_1m;
   pairs += other.pairs;
   points += other.points;
   pairs_followed += other.pairs_followed;
@@ -240,6 +246,7 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
     for (const TruthSegment& t : *side) by_id[t.id] = &t;
   }
   const Eigen::Matrix3d F = Fundamental(scene.left.P, scene.right.P);
+  const Eigen::Vector3d centre = CameraCentre(scene.left.P);
   const Undistort undistort_left = UndistortOf(scene.left);
   const Undistort undistort_right = UndistortOf(scene.right);
   auto original = [](const PixelMap& map, double x, double y) {
@@ -267,8 +274,14 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
       if (!ur) continue;
       const auto reference = TriangulatePoint(scene.left.P, ul, scene.right.P, *ur);
       if (!reference) continue;
-      score.squared_error_3d_m2 += (poly.points[i] - reference->point_in_world).squaredNorm();
+      const double e2 = (poly.points[i] - reference->point_in_world).squaredNorm();
+      score.squared_error_3d_m2 += e2;
       ++score.points_3d;
+      const double range = (reference->point_in_world - centre).norm();
+      if (range >= 0.9 && range <= 1.1) {
+        score.squared_error_1m_m2 += e2;
+        ++score.points_1m;
+      }
     }
   }
   score.blobs = ScoreBlobs(frame.segmentation.blobs, truth, options.footprint_margin_m);

@@ -51,6 +51,8 @@ struct Totals {
   stereo::PairScore pairs_followed;
   double squared_error_3d_m2 = 0.0;
   long points_3d = 0;
+  double squared_error_1m_m2 = 0.0;
+  long points_1m = 0;
   stereo::BlobScore blobs;
   std::vector<double> total_ms;  // per scene: matching + triangulation + segmentation
 };
@@ -145,6 +147,8 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
                                  {"recall", t.pairs_followed.recall()},
                                  {"f1", t.pairs_followed.f1()}})},
       {"rms_3d_m", rms},
+      {"rms_3d_1m_m",
+       t.points_1m > 0 ? std::sqrt(t.squared_error_1m_m2 / double(t.points_1m)) : 0.0},
       {"time_ms_median", stereo::Median(t.total_ms)},
       {"sums",
        {{"predicted", t.pairs.predicted},
@@ -157,6 +161,8 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
                                   t.pairs_followed.truth_pairs, t.pairs_followed.found})},
         {"squared_error_3d_m2", t.squared_error_3d_m2},
         {"points_3d", t.points_3d},
+        {"squared_error_1m_m2", t.squared_error_1m_m2},
+        {"points_1m", t.points_1m},
         {"time_ms", t.total_ms}}}};
   if (with_blobs) {
     r["blobs"] = BlobsJson(t.blobs);
@@ -208,12 +214,14 @@ void PrintSummary(const json& out) {
   auto line = [](const json& r) {
     std::printf(
         "%-10s weights %.2f,%.2f,%.2f  precision %.4f recall %.4f F1 %.4f  3D RMS %.2f mm"
+        " (%.2f mm at 0.9-1.1 m)"
         "\n           points %.4f / %.4f; pairs by followed segment %.4f / %.4f",
         r["matcher"].get<std::string>().c_str(), r["weights"][0].get<double>(),
         r["weights"][1].get<double>(), r["weights"][2].get<double>(), r["precision"].get<double>(),
         r["recall"].get<double>(), r["f1"].get<double>(), 1000 * r["rms_3d_m"].get<double>(),
-        r["points"]["precision"].get<double>(), r["points"]["recall"].get<double>(),
-        r["followed"]["precision"].get<double>(), r["followed"]["recall"].get<double>());
+        1000 * r["rms_3d_1m_m"].get<double>(), r["points"]["precision"].get<double>(),
+        r["points"]["recall"].get<double>(), r["followed"]["precision"].get<double>(),
+        r["followed"]["recall"].get<double>());
     if (r.contains("blobs")) {
       const auto& b = r["blobs"];
       std::printf(
@@ -269,7 +277,8 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
         }
         json& into = results[key]["sums"];
         const json& from = r.at("sums");
-        for (const char* k : {"predicted", "correct", "truth_pairs", "found", "points_3d"}) {
+        for (const char* k :
+             {"predicted", "correct", "truth_pairs", "found", "points_3d", "points_1m"}) {
           into[k] = into.at(k).get<long>() + from.at(k).get<long>();
         }
         for (const char* k : {"points", "followed"}) {
@@ -277,8 +286,9 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
             into[k][i] = into.at(k).at(i).get<long>() + from.at(k).at(i).get<long>();
           }
         }
-        into["squared_error_3d_m2"] = into.at("squared_error_3d_m2").get<double>() +
-                                      from.at("squared_error_3d_m2").get<double>();
+        for (const char* k : {"squared_error_3d_m2", "squared_error_1m_m2"}) {
+          into[k] = into.at(k).get<double>() + from.at(k).get<double>();
+        }
         for (const auto& t : from.at("time_ms")) into["time_ms"].push_back(t);
         if (into.contains("blob_errors") != from.contains("blob_errors")) {
           return tools::BadInput(kTool, part.string() + ": blobs scored in some parts only");
@@ -319,6 +329,9 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
         json::object({{"precision", u.precision()}, {"recall", u.recall()}, {"f1", u.f1()}});
     const long n = s["points_3d"].get<long>();
     r["rms_3d_m"] = n > 0 ? std::sqrt(s["squared_error_3d_m2"].get<double>() / double(n)) : 0.0;
+    const long n1 = s["points_1m"].get<long>();
+    r["rms_3d_1m_m"] =
+        n1 > 0 ? std::sqrt(s["squared_error_1m_m2"].get<double>() / double(n1)) : 0.0;
     r["time_ms_median"] = stereo::Median(s["time_ms"].get<std::vector<double>>());
     if (s.contains("blob_errors")) {
       r["blobs"]["centroid_error_m_median"] =
@@ -466,6 +479,8 @@ int main(int argc, char** argv) {
       totals[c].pairs_followed += s.pairs_followed;
       totals[c].squared_error_3d_m2 += s.squared_error_3d_m2;
       totals[c].points_3d += s.points_3d;
+      totals[c].squared_error_1m_m2 += s.squared_error_1m_m2;
+      totals[c].points_1m += s.points_1m;
       totals[c].blobs += s.blobs;
       totals[c].total_ms.push_back(o.recover_ms[c]);
     }

@@ -45,8 +45,11 @@ struct FrameScore {
   PairScore pairs_followed;          // ScorePairs: by the truth segment each side follows
   double squared_error_3d_m2 = 0.0;  // summed over the points of correct pairs
   long points_3d = 0;
+  double squared_error_1m_m2 = 0.0;  // those of them 0.9 .. 1.1 m from the left camera
+  long points_1m = 0;
   BlobScore blobs;
   double rms_3d_m() const;
+  double rms_1m_m() const;
   FrameScore& operator+=(const FrameScore& other);
 };
 
