@@ -33,6 +33,7 @@ void SetPixels(benchmark::State& state) {
       benchmark::Counter(pixels, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The floor: every byte of both pairs (stripe and ambient images) read once, 8 at a time.
 void BM_ReadBothPairs(benchmark::State& state) {
   const stereo::Scene& s = Pair();
   for (auto _ : state) {
@@ -40,7 +41,8 @@ void BM_ReadBothPairs(benchmark::State& state) {
     for (const cv::Mat* m :
          {&s.stripes.left, &s.stripes.right, &s.ambient->left, &s.ambient->right}) {
       const auto* p = reinterpret_cast<const std::uint64_t*>(m->data);
-      for (std::size_t i = 0; i < m->total() / 8; ++i) sum += p[i];
+      const std::size_t words = m->total() / 8;
+      for (std::size_t i = 0; i < words; ++i) sum += p[i];
     }
     benchmark::DoNotOptimize(sum);
   }
