@@ -31,8 +31,9 @@ hmi_add_test(test_file_io SOURCES test_file_io.cpp LIBS stereo::stereo)
 hmi_add_test(test_tools SOURCES test_tools.cpp
   LIBS stereo::stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(test_tools PRIVATE STRIPE_SYNTH="$<TARGET_FILE:stripe-synth>"
-  SCENE_VIEW="$<TARGET_FILE:scene-view>" STRIPE_MATCH="$<TARGET_FILE:stripe-match>")
-add_dependencies(test_tools stripe-synth scene-view stripe-match)
+  SCENE_VIEW="$<TARGET_FILE:scene-view>" STRIPE_MATCH="$<TARGET_FILE:stripe-match>"
+  STRIPE_EVAL="$<TARGET_FILE:stripe-eval>")
+add_dependencies(test_tools stripe-synth scene-view stripe-match stripe-eval)
 
 # The installed libraries work from another project through find_package(StripeHMI).
 add_test(NAME Install.FindPackageFromAnotherProject

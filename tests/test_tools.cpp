@@ -56,6 +56,10 @@ ToolRun Match(const std::string& args, const fs::path& scratch) {
   return RunTool(STRIPE_MATCH, args, scratch);
 }
 
+ToolRun Eval(const std::string& args, const fs::path& scratch) {
+  return RunTool(STRIPE_EVAL, args, scratch);
+}
+
 int Lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -260,6 +264,109 @@ TEST_F(SceneViewTest, StripeMatchBadArgumentsExitTwo) {
         "'" + scene_.string() + "' --pcd '" + (tmp_ / "no-folder" / "c.pcd").string() + "'"}) {
     const ToolRun run = Match(args + " --json '" + json.string() + "'", tmp_.path());
     EXPECT_EQ(run.code, 2) << args << ": " << run.err;
+    EXPECT_EQ(Lines(run.err), 1) << args << ": " << run.err;
+    EXPECT_FALSE(fs::exists(json)) << args;
+  }
+}
+
+// stripe-eval over a small dataset with one broken scene: the broken one listed with its reason,
+// the rest scored; four shards merged give exactly the unsharded figures; bad arguments exit 2
+// with one line and no file.
+class StripeEvalTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // One dataset for the suite (rendering is the slow part): a folder of its own, as TempFolder
+    // needs a running test for its name.
+    root_ = fs::temp_directory_path() / ("hmi_StripeEval_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    dataset_ = root_ / "set";
+    const ToolRun run = Synth(
+        "--out '" + dataset_.string() + "' --seed 740 --count 4 --supersample 1 --laser 0", root_);
+    ASSERT_EQ(run.code, 0) << run.err;
+    // A fifth scene whose scene.yaml is not YAML.
+    fs::create_directories(dataset_ / "seed-broken");
+    std::ofstream(dataset_ / "seed-broken" / "scene.yaml") << "format: [unclosed\n";
+  }
+  static void TearDownTestSuite() {
+    std::error_code ignored;
+    fs::remove_all(root_, ignored);
+  }
+  static fs::path root_;
+  static fs::path dataset_;
+};
+fs::path StripeEvalTest::root_;
+fs::path StripeEvalTest::dataset_;
+
+TEST_F(StripeEvalTest, ScoresTheSceneAndListsTheBrokenOne) {
+  const fs::path json = root_ / "eval.json", csv = root_ / "eval.csv";
+  const ToolRun run = Eval("--dataset '" + dataset_.string() + "' --quiet --json '" +
+                               json.string() + "' --csv '" + csv.string() + "'",
+                           root_);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto j = nlohmann::json::parse(*stereo::ReadTextFile(json));
+  EXPECT_EQ(j["scenes"], 4);
+  ASSERT_EQ(j["broken"].size(), 1u);
+  EXPECT_EQ(j["broken"][0]["scene"], "seed-broken");
+  EXPECT_TRUE(Contains(j["broken"][0]["reason"].get<std::string>(), "scene.yaml"));
+  ASSERT_EQ(j["results"].size(), 3u);  // paper, assignment, ordered
+  for (const auto& r : j["results"]) {
+    for (const char* key : {"matcher", "weights", "precision", "recall", "f1", "rms_3d_m"}) {
+      EXPECT_TRUE(r.contains(key)) << key;
+    }
+    EXPECT_TRUE(r.contains("blobs"));
+    EXPECT_GT(r["recall"].get<double>(), 0.5);
+  }
+  EXPECT_EQ(Lines(*stereo::ReadTextFile(csv)), 4);  // header and three configurations
+}
+
+TEST_F(StripeEvalTest, ShardsMergeIntoTheUnshardedResult) {
+  const fs::path whole = root_ / "whole.json";
+  ASSERT_EQ(Eval("--dataset '" + dataset_.string() + "' --quiet --matcher ordered --matcher " +
+                     "paper --json '" + whole.string() + "'",
+                 root_)
+                .code,
+            0);
+  std::string parts;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path part = root_ / ("part" + std::to_string(i) + ".json");
+    const ToolRun run = Eval("--dataset '" + dataset_.string() + "' --quiet --matcher ordered " +
+                                 "--matcher paper --shard " + std::to_string(i) + "/3 --json '" +
+                                 part.string() + "'",
+                             root_);
+    ASSERT_EQ(run.code, 0) << run.err;
+    parts += " '" + part.string() + "'";
+  }
+  const fs::path merged = root_ / "merged.json";
+  const ToolRun run = Eval("merge" + parts + " --json '" + merged.string() + "'", root_);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto a = nlohmann::json::parse(*stereo::ReadTextFile(whole));
+  const auto b = nlohmann::json::parse(*stereo::ReadTextFile(merged));
+  EXPECT_EQ(a["scenes"], b["scenes"]);
+  EXPECT_EQ(a["broken"].size(), b["broken"].size());
+  ASSERT_EQ(a["results"].size(), b["results"].size());
+  for (std::size_t k = 0; k < a["results"].size(); ++k) {
+    for (const char* key : {"precision", "recall", "f1", "rms_3d_m"}) {
+      EXPECT_NEAR(a["results"][k][key].get<double>(), b["results"][k][key].get<double>(), 1e-12)
+          << key;
+    }
+    EXPECT_EQ(a["results"][k]["blobs"]["whole"], b["results"][k]["blobs"]["whole"]);
+  }
+}
+
+TEST_F(StripeEvalTest, BadArgumentsExitTwo) {
+  const fs::path json = root_ / "never.json";
+  for (const std::string& args : {"--dataset '" + dataset_.string() + "' --sweep 0.3",
+                                  "--dataset '" + dataset_.string() + "' --shard 3/2",
+                                  "--dataset '" + dataset_.string() + "' --matcher nope",
+                                  "--dataset '" + dataset_.string() + "' --weights 0,0,0",
+                                  "--dataset '" + (root_ / "absent").string() + "'",
+                                  "merge '" + (root_ / "absent.json").string() + "'"}) {
+    const bool merge = args.rfind("merge", 0) == 0;
+    const ToolRun run =
+        Eval(args + (merge ? "" : " --quiet") + " --json '" + json.string() + "'", root_);
+    EXPECT_EQ(run.code, 2) << args << ": " << run.err;
+    if (merge) EXPECT_TRUE(Contains(run.err, "absent.json")) << run.err;
     EXPECT_EQ(Lines(run.err), 1) << args << ": " << run.err;
     EXPECT_FALSE(fs::exists(json)) << args;
   }
