@@ -366,7 +366,9 @@ TEST_F(StripeEvalTest, BadArgumentsExitTwo) {
     const ToolRun run =
         Eval(args + (merge ? "" : " --quiet") + " --json '" + json.string() + "'", root_);
     EXPECT_EQ(run.code, 2) << args << ": " << run.err;
-    if (merge) EXPECT_TRUE(Contains(run.err, "absent.json")) << run.err;
+    if (merge) {
+      EXPECT_TRUE(Contains(run.err, "absent.json")) << run.err;
+    }
     EXPECT_EQ(Lines(run.err), 1) << args << ": " << run.err;
     EXPECT_FALSE(fs::exists(json)) << args;
   }
