@@ -48,4 +48,6 @@ foreach(suite test_match test_match_candidates test_match_accuracy test_match_pi
 endforeach()
 hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::synth opencv_core)
+hmi_add_test(test_perception_input SOURCES test_perception_input.cpp
+  LIBS stereo::stereo synth::synth opencv_imgproc)
 hmi_add_test(test_segmentation SOURCES test_segmentation.cpp LIBS stereo::stereo)

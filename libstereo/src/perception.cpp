@@ -44,6 +44,17 @@ std::size_t Perception::points() const {
 
 Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (auto v = ValidateCamera(scene.left, "cameras.left"); !v) return v.error();
+  if (auto v = ValidateCamera(scene.right, "cameras.right"); !v) return v.error();
+  const cv::Size size(scene.width, scene.height);
+  for (const auto& [image, name] : {std::pair{&scene.stripes.left, "left stripe image"},
+                                    {&scene.stripes.right, "right stripe image"}}) {
+    if (!image->empty() && image->size() != size) {
+      return Unexpected(std::string(name) + " is " + std::to_string(image->cols) + "x" +
+                        std::to_string(image->rows) + ", the scene's image_size is " +
+                        std::to_string(scene.width) + "x" + std::to_string(scene.height));
+    }
+  }
   SceneStripes out;
   out.P_left = scene.left.P;
   out.P_right = scene.right.P;
