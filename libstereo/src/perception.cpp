@@ -122,6 +122,7 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
                                    P_right, options.refine_triangulation);
   out.timing.triangulation_ms = MillisecondsSince(t2);
 
+  if (!options.segment) return out;
   const auto t3 = std::chrono::steady_clock::now();
   SegmentationOptions segmentation = options.segmentation;
   segmentation.table_z = scene.table_z;

@@ -102,7 +102,7 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
     stereo::PerceptionOptions options = base;
     options.matcher = c.matcher;
     options.match.alpha = c.alpha;
-    if (!score_blobs) options.segmentation.min_points = 1 << 30;  // no blobs: skip their cost
+    options.segment = score_blobs;
     const auto frame = stereo::RecoverScene(*scene, *stripes, options);
     if (!frame) {
       out.broken = folder.string() + ": " + frame.error().message;

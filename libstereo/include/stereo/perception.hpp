@@ -49,6 +49,7 @@ struct PerceptionOptions {
   // margin loses true pairs to their neighbours (pair precision 0.93 against 0.98 with 3 px).
   double disparity_margin_px = 3.0;
   bool refine_triangulation = false;
+  bool segment = true;  // false: no segmentation (no blobs), e.g. to score matching alone
   SegmentationOptions segmentation;  // table_z is taken from the scene
   Expected<void> Validate() const;
 };
