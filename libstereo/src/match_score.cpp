@@ -114,71 +114,112 @@ PairScore ScorePairs(std::span<const PredictedPair> predicted, std::span<const i
   return score;
 }
 
-namespace {
-
-// For each truth id, the rows on which some extracted segment lies on it.
-std::unordered_map<int, std::set<int>> RowsSeen(std::span<const StripeSegment> extracted,
-                                                const RowIndex& rows, const PixelMap& to_truth,
-                                                double tolerance) {
-  std::unordered_map<int, std::set<int>> seen;
-  for (const StripeSegment& s : extracted) {
+ExtractedTruth LookUpTruth(std::span<const StripeSegment> extracted,
+                           std::span<const TruthSegment> truth, const MatchScoreOptions& options,
+                           const PixelMap& to_truth) {
+  const RowIndex rows = IndexRows(truth);
+  ExtractedTruth out;
+  out.ids.resize(extracted.size());
+  out.followed.reserve(extracted.size());
+  for (std::size_t k = 0; k < extracted.size(); ++k) {
+    const StripeSegment& s = extracted[k];
+    std::vector<int>& ids = out.ids[k];
+    ids.resize(s.length());
+    std::unordered_map<int, int> votes;
     for (int i = 0; i < s.length(); ++i) {
-      const int id = TruthAtPixel(rows, to_truth, s.y_first + i, s.x[i], tolerance);
-      if (id >= 0) seen[id].insert(s.y_first + i);
+      ids[i] = TruthAtPixel(rows, to_truth, s.y_first + i, s.x[i], options.tolerance_px);
+      if (ids[i] < 0) continue;
+      ++votes[ids[i]];
+      out.seen_rows[ids[i]].push_back(s.y_first + i);
     }
+    int chosen = -1, most = 0;
+    for (const auto& [id, count] : votes) {
+      if (count > most || (count == most && id < chosen)) most = count, chosen = id;
+    }
+    out.followed.push_back(chosen);
   }
-  return seen;
+  for (auto& [id, seen] : out.seen_rows) {
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  }
+  return out;
 }
-
-}  // namespace
 
 RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
                    std::span<const PredictedPair> predicted, const SceneTruth& truth,
                    const MatchScoreOptions& options) {
-  std::set<std::pair<int, int>> true_pairs;
-  for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
-  const RowIndex left_rows = IndexRows(truth.segments_left);
-  const RowIndex right_rows = IndexRows(truth.segments_right);
+  return ScoreRows(LookUpTruth(left, truth.segments_left, options, options.left_to_truth),
+                   LookUpTruth(right, truth.segments_right, options, options.right_to_truth), left,
+                   right, predicted, truth, options);
+}
+
+RowScore ScoreRows(const ExtractedTruth& left_truth, const ExtractedTruth& right_truth,
+                   std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                   std::span<const PredictedPair> predicted, const SceneTruth& truth,
+                   const MatchScoreOptions& options) {
+  // True pairs as sorted 64-bit keys; found rows per true pair as (key, row) lists.
+  auto key_of = [](int l, int r) {
+    return (static_cast<std::int64_t>(l) << 32) | static_cast<std::uint32_t>(r);
+  };
+  std::vector<std::int64_t> true_pairs;
+  true_pairs.reserve(truth.pairs.size());
+  for (const TruthPair& p : truth.pairs) true_pairs.push_back(key_of(p.left, p.right));
+  std::sort(true_pairs.begin(), true_pairs.end());
+  true_pairs.erase(std::unique(true_pairs.begin(), true_pairs.end()), true_pairs.end());
+  auto is_true = [&](std::int64_t key) {
+    return std::binary_search(true_pairs.begin(), true_pairs.end(), key);
+  };
 
   RowScore score;
-  std::map<std::pair<int, int>, std::set<int>> found;           // by any correct row
-  std::map<std::pair<int, int>, std::set<int>> found_by_pairs;  // by rows of correct pairs
-  std::vector<std::pair<std::pair<int, int>, int>> rows;        // this pair's correct rows
+  std::vector<std::pair<std::int64_t, int>> found, found_by_pairs, rows;
   for (const PredictedPair& p : predicted) {
     const StripeSegment& s = left[p.left];
     const StripeSegment& t = right[p.right];
+    const std::vector<int>& ls = left_truth.ids[p.left];
+    const std::vector<int>& rs = right_truth.ids[p.right];
     const int lo = std::max(s.y_first, t.y_first);
     const int hi = std::min(s.y_first + s.length(), t.y_first + t.length()) - 1;
     rows.clear();
     for (int y = lo; y <= hi; ++y) {
-      const int l = TruthAtPixel(left_rows, options.left_to_truth, y, s.x[y - s.y_first],
-                                 options.tolerance_px);
-      const int r = TruthAtPixel(right_rows, options.right_to_truth, y, t.x[y - t.y_first],
-                                 options.tolerance_px);
-      if (l < 0 || r < 0 || true_pairs.count({l, r}) == 0) continue;
-      rows.push_back({{l, r}, y});
-      found[{l, r}].insert(y);
+      const int l = ls[y - s.y_first], r = rs[y - t.y_first];
+      if (l < 0 || r < 0) continue;
+      const std::int64_t key = key_of(l, r);
+      if (is_true(key)) rows.push_back({key, y});
     }
+    found.insert(found.end(), rows.begin(), rows.end());
     score.points.predicted += std::max(0, hi - lo + 1);
     score.points.correct += static_cast<long>(rows.size());
     ++score.pairs.predicted;
     if (hi < lo || 2 * static_cast<int>(rows.size()) <= hi - lo + 1) continue;
     ++score.pairs.correct;
-    for (const auto& [key, y] : rows) found_by_pairs[key].insert(y);
+    found_by_pairs.insert(found_by_pairs.end(), rows.begin(), rows.end());
   }
-  const auto left_seen = RowsSeen(left, left_rows, options.left_to_truth, options.tolerance_px);
-  const auto right_seen = RowsSeen(right, right_rows, options.right_to_truth, options.tolerance_px);
-  for (const auto& pair : true_pairs) {
-    const auto sl = left_seen.find(pair.first), sr = right_seen.find(pair.second);
-    if (sl == left_seen.end() || sr == right_seen.end()) continue;
-    const auto f = found.find(pair);
-    const auto fp = found_by_pairs.find(pair);
+  for (auto* v : {&found, &found_by_pairs}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  auto recovered = [](const std::vector<std::pair<std::int64_t, int>>& v, std::int64_t key, int y) {
+    return std::binary_search(v.begin(), v.end(), std::pair{key, y});
+  };
+  for (const std::int64_t key : true_pairs) {
+    const int l = static_cast<int>(key >> 32);
+    const int r = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffff));
+    const auto sl = left_truth.seen_rows.find(l), sr = right_truth.seen_rows.find(r);
+    if (sl == left_truth.seen_rows.end() || sr == right_truth.seen_rows.end()) continue;
     int findable = 0, by_pairs = 0;
-    for (const int y : sl->second) {
-      if (sr->second.count(y) == 0) continue;
-      ++findable;
-      score.points.found += f != found.end() && f->second.count(y) != 0 ? 1 : 0;
-      by_pairs += fp != found_by_pairs.end() && fp->second.count(y) != 0 ? 1 : 0;
+    // Rows both sides were extracted on: a merge of two sorted lists.
+    auto a = sl->second.begin(), b = sr->second.begin();
+    while (a != sl->second.end() && b != sr->second.end()) {
+      if (*a < *b) {
+        ++a;
+      } else if (*b < *a) {
+        ++b;
+      } else {
+        ++findable;
+        score.points.found += recovered(found, key, *a) ? 1 : 0;
+        by_pairs += recovered(found_by_pairs, key, *a) ? 1 : 0;
+        ++a, ++b;
+      }
     }
     score.points.findable += findable;
     if (findable < options.min_rows) continue;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -206,10 +207,29 @@ Eigen::Matrix3d Fundamental(const Matrix34d& P_left, const Matrix34d& P_right) {
 
 }  // namespace
 
-FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Perception& frame,
-                      const SceneTruth& truth, const FrameScoreOptions& options) {
-  FrameScore score;
-  MatchScoreOptions match = options.match;
+struct FrameScorer::State {
+  const Scene* scene;
+  const SceneStripes* stripes;
+  const SceneTruth* truth;
+  FrameScoreOptions options;
+  MatchScoreOptions match;
+  ExtractedTruth left, right;
+  std::set<std::pair<int, int>> true_pairs;
+  std::unordered_map<int, const TruthSegment*> by_id;
+  Eigen::Matrix3d F;
+  Eigen::Vector3d centre;
+  Undistort undistort_left, undistort_right;
+};
+
+FrameScorer::FrameScorer(const Scene& scene, const SceneStripes& stripes, const SceneTruth& truth,
+                         const FrameScoreOptions& options) {
+  auto state = std::make_shared<State>();
+  state->scene = &scene;
+  state->stripes = &stripes;
+  state->truth = &truth;
+  state->options = options;
+  MatchScoreOptions& match = state->match;
+  match = options.match;
   const Rectification* rect = stripes.rectification.get();
   if (rect != nullptr) {
     match.left_to_truth = [rect](double x, double y) {
@@ -221,34 +241,48 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
       return Eigen::Vector2d(p.x, p.y);
     };
   }
-  const auto lf =
-      FollowedTruth(stripes.left.segments, truth.segments_left, match, match.left_to_truth);
-  const auto rf =
-      FollowedTruth(stripes.right.segments, truth.segments_right, match, match.right_to_truth);
+  state->left = LookUpTruth(stripes.left.segments, truth.segments_left, match, match.left_to_truth);
+  state->right =
+      LookUpTruth(stripes.right.segments, truth.segments_right, match, match.right_to_truth);
+  for (const TruthPair& p : truth.pairs) state->true_pairs.insert({p.left, p.right});
+  for (const auto* side : {&truth.segments_left, &truth.segments_right}) {
+    for (const TruthSegment& t : *side) state->by_id[t.id] = &t;
+  }
+  state->F = Fundamental(scene.left.P, scene.right.P);
+  state->centre = CameraCentre(scene.left.P);
+  state->undistort_left = UndistortOf(scene.left);
+  state->undistort_right = UndistortOf(scene.right);
+  state_ = std::move(state);
+}
+
+FrameScore FrameScorer::Score(const Perception& frame) const {
+  const State& st = *state_;
+  const Scene& scene = *st.scene;
+  const SceneStripes& stripes = *st.stripes;
+  const SceneTruth& truth = *st.truth;
+  const MatchScoreOptions& match = st.match;
+  const auto& lf = st.left.followed;
+  const auto& rf = st.right.followed;
+  FrameScore score;
   std::vector<PredictedPair> predicted;
   predicted.reserve(frame.matched.pairs.size());
   for (const auto& p : frame.matched.pairs) predicted.push_back({p.left, p.right});
-  const RowScore rows =
-      ScoreRows(stripes.left.segments, stripes.right.segments, predicted, truth, match);
+  const RowScore rows = ScoreRows(st.left, st.right, stripes.left.segments, stripes.right.segments,
+                                  predicted, truth, match);
   score.pairs = rows.pairs;
   score.points = rows.points;
   score.pairs_followed = ScorePairs(predicted, lf, rf, truth, match);
-
   // 3D: each point of a pair whose sides follow one stripe on one surface (the same stripe and
   // object: a true pair, or two pieces of one that extraction joined), where both of its pixels
   // lie on those truth segments, against the triangulation (scene matrices, scene images) of
   // the left truth point at the same image height and the right truth point on its epipolar
   // line (both undistorted when the lenses distort).
-  std::set<std::pair<int, int>> true_pairs;
-  for (const TruthPair& p : truth.pairs) true_pairs.insert({p.left, p.right});
-  std::unordered_map<int, const TruthSegment*> by_id;
-  for (const auto* side : {&truth.segments_left, &truth.segments_right}) {
-    for (const TruthSegment& t : *side) by_id[t.id] = &t;
-  }
-  const Eigen::Matrix3d F = Fundamental(scene.left.P, scene.right.P);
-  const Eigen::Vector3d centre = CameraCentre(scene.left.P);
-  const Undistort undistort_left = UndistortOf(scene.left);
-  const Undistort undistort_right = UndistortOf(scene.right);
+  const auto& true_pairs = st.true_pairs;
+  const auto& by_id = st.by_id;
+  const Eigen::Matrix3d& F = st.F;
+  const Eigen::Vector3d& centre = st.centre;
+  const Undistort& undistort_left = st.undistort_left;
+  const Undistort& undistort_right = st.undistort_right;
   auto original = [](const PixelMap& map, double x, double y) {
     return map ? map(x, y) : Eigen::Vector2d(x, y);
   };
@@ -284,8 +318,13 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
       }
     }
   }
-  score.blobs = ScoreBlobs(frame.segmentation.blobs, truth, options.footprint_margin_m);
+  score.blobs = ScoreBlobs(frame.segmentation.blobs, truth, st.options.footprint_margin_m);
   return score;
+}
+
+FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Perception& frame,
+                      const SceneTruth& truth, const FrameScoreOptions& options) {
+  return FrameScorer(scene, stripes, truth, options).Score(frame);
 }
 
 }  // namespace stereo

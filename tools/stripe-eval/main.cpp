@@ -98,6 +98,7 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
     return out;
   }
   out.extraction_ms = stripes->extraction_ms;
+  const stereo::FrameScorer scorer(*scene, *stripes, *truth);
   for (const Config& c : configs) {
     stereo::PerceptionOptions options = base;
     options.matcher = c.matcher;
@@ -109,7 +110,7 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
       out.scores.clear();
       return out;
     }
-    out.scores.push_back(stereo::ScoreFrame(*scene, *stripes, *frame, *truth));
+    out.scores.push_back(scorer.Score(*frame));
     out.recover_ms.push_back(frame->timing.matching_ms + frame->timing.triangulation_ms +
                              frame->timing.segmentation_ms);
   }

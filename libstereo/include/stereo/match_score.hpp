@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "stereo/stripe_segment.hpp"
@@ -88,6 +89,26 @@ struct RowScore {
 };
 
 RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                   std::span<const PredictedPair> predicted, const SceneTruth& truth,
+                   const MatchScoreOptions& options = {});
+
+// What the truth says of one image's extracted segments, computed once when many pair sets are
+// scored against one extraction (a weight sweep): each extracted row's truth segment (or -1),
+// each segment's followed truth segment (FollowedTruth), and for each truth segment the rows on
+// which some extracted segment lies on it.
+struct ExtractedTruth {
+  std::vector<std::vector<int>> ids;
+  std::vector<int> followed;
+  std::unordered_map<int, std::vector<int>> seen_rows;  // sorted
+};
+
+ExtractedTruth LookUpTruth(std::span<const StripeSegment> extracted,
+                           std::span<const TruthSegment> truth, const MatchScoreOptions& options,
+                           const PixelMap& to_truth = {});
+
+// ScoreRows with the lookups done already (the same result).
+RowScore ScoreRows(const ExtractedTruth& left_truth, const ExtractedTruth& right_truth,
+                   std::span<const StripeSegment> left, std::span<const StripeSegment> right,
                    std::span<const PredictedPair> predicted, const SceneTruth& truth,
                    const MatchScoreOptions& options = {});
 

@@ -16,6 +16,7 @@
 // quarter turn (a rectangle's axes are interchangeable). World frame, metres and degrees.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "stereo/match_score.hpp"
@@ -60,6 +61,20 @@ struct FrameScoreOptions {
 
 FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Perception& frame,
                       const SceneTruth& truth, const FrameScoreOptions& options = {});
+
+// ScoreFrame for many frames recovered from one extraction (a weight sweep): what depends only
+// on the extraction and the truth is looked up once. The scene, stripes and truth must outlive
+// the scorer.
+class FrameScorer {
+ public:
+  FrameScorer(const Scene& scene, const SceneStripes& stripes, const SceneTruth& truth,
+              const FrameScoreOptions& options = {});
+  FrameScore Score(const Perception& frame) const;
+
+ private:
+  struct State;
+  std::shared_ptr<const State> state_;
+};
 
 // Just the blobs (objects whole, merges, splits, errors) of one scene.
 BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
