@@ -219,6 +219,11 @@ struct FrameScorer::State {
   Eigen::Matrix3d F;
   Eigen::Vector3d centre;
   Undistort undistort_left, undistort_right;
+  struct Error3d {
+    double squared = 0.0, squared_1m = 0.0;
+    long points = 0, points_1m = 0;
+  };
+  mutable std::unordered_map<std::int64_t, Error3d> cache;  // by (left, right) segment pair
 };
 
 FrameScorer::FrameScorer(const Scene& scene, const SceneStripes& stripes, const SceneTruth& truth,
@@ -287,6 +292,17 @@ FrameScore FrameScorer::Score(const Perception& frame) const {
     return map ? map(x, y) : Eigen::Vector2d(x, y);
   };
   for (const StripePolyline& poly : frame.polylines) {
+    // A pair's polyline is the same in every frame of this extraction: its error is summed once.
+    const std::int64_t key = (static_cast<std::int64_t>(poly.left) << 32) | poly.right;
+    if (const auto cached = st.cache.find(key); cached != st.cache.end()) {
+      const State::Error3d& e = cached->second;
+      score.squared_error_3d_m2 += e.squared;
+      score.points_3d += e.points;
+      score.squared_error_1m_m2 += e.squared_1m;
+      score.points_1m += e.points_1m;
+      continue;
+    }
+    State::Error3d& e = st.cache[key];
     const int tl = lf[poly.left], tr = rf[poly.right];
     if (tl < 0 || tr < 0) continue;
     const TruthSegment& l = *by_id.at(tl);
@@ -309,14 +325,18 @@ FrameScore FrameScorer::Score(const Perception& frame) const {
       const auto reference = TriangulatePoint(scene.left.P, ul, scene.right.P, *ur);
       if (!reference) continue;
       const double e2 = (poly.points[i] - reference->point_in_world).squaredNorm();
-      score.squared_error_3d_m2 += e2;
-      ++score.points_3d;
+      e.squared += e2;
+      ++e.points;
       const double range = (reference->point_in_world - centre).norm();
       if (range >= 0.9 && range <= 1.1) {
-        score.squared_error_1m_m2 += e2;
-        ++score.points_1m;
+        e.squared_1m += e2;
+        ++e.points_1m;
       }
     }
+    score.squared_error_3d_m2 += e.squared;
+    score.points_3d += e.points;
+    score.squared_error_1m_m2 += e.squared_1m;
+    score.points_1m += e.points_1m;
   }
   score.blobs = ScoreBlobs(frame.segmentation.blobs, truth, st.options.footprint_margin_m);
   return score;

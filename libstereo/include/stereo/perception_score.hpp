@@ -63,8 +63,10 @@ FrameScore ScoreFrame(const Scene& scene, const SceneStripes& stripes, const Per
                       const SceneTruth& truth, const FrameScoreOptions& options = {});
 
 // ScoreFrame for many frames recovered from one extraction (a weight sweep): what depends only
-// on the extraction and the truth is looked up once. The scene, stripes and truth must outlive
-// the scorer.
+// on the extraction and the truth is looked up once, and each pair's 3D error is computed once
+// (a pair's polyline depends on its two segments only, for frames recovered with one
+// triangulation option). The scene, stripes and truth must
+// outlive the scorer; Score is not thread-safe (one scorer per thread).
 class FrameScorer {
  public:
   FrameScorer(const Scene& scene, const SceneStripes& stripes, const SceneTruth& truth,
