@@ -148,66 +148,33 @@ ExtractedTruth LookUpTruth(std::span<const StripeSegment> extracted,
 RowScore ScoreRows(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
                    std::span<const PredictedPair> predicted, const SceneTruth& truth,
                    const MatchScoreOptions& options) {
-  return ScoreRows(LookUpTruth(left, truth.segments_left, options, options.left_to_truth),
-                   LookUpTruth(right, truth.segments_right, options, options.right_to_truth), left,
-                   right, predicted, truth, options);
+  const RowScorer scorer(LookUpTruth(left, truth.segments_left, options, options.left_to_truth),
+                         LookUpTruth(right, truth.segments_right, options, options.right_to_truth),
+                         truth, options);
+  return scorer.Score(left, right, predicted);
 }
 
-RowScore ScoreRows(const ExtractedTruth& left_truth, const ExtractedTruth& right_truth,
-                   std::span<const StripeSegment> left, std::span<const StripeSegment> right,
-                   std::span<const PredictedPair> predicted, const SceneTruth& truth,
-                   const MatchScoreOptions& options) {
-  // True pairs as sorted 64-bit keys; found rows per true pair as (key, row) lists.
-  auto key_of = [](int l, int r) {
-    return (static_cast<std::int64_t>(l) << 32) | static_cast<std::uint32_t>(r);
-  };
-  std::vector<std::int64_t> true_pairs;
-  true_pairs.reserve(truth.pairs.size());
-  for (const TruthPair& p : truth.pairs) true_pairs.push_back(key_of(p.left, p.right));
-  std::sort(true_pairs.begin(), true_pairs.end());
-  true_pairs.erase(std::unique(true_pairs.begin(), true_pairs.end()), true_pairs.end());
-  auto is_true = [&](std::int64_t key) {
-    return std::binary_search(true_pairs.begin(), true_pairs.end(), key);
-  };
+namespace {
 
-  RowScore score;
-  std::vector<std::pair<std::int64_t, int>> found, found_by_pairs, rows;
-  for (const PredictedPair& p : predicted) {
-    const StripeSegment& s = left[p.left];
-    const StripeSegment& t = right[p.right];
-    const std::vector<int>& ls = left_truth.ids[p.left];
-    const std::vector<int>& rs = right_truth.ids[p.right];
-    const int lo = std::max(s.y_first, t.y_first);
-    const int hi = std::min(s.y_first + s.length(), t.y_first + t.length()) - 1;
-    rows.clear();
-    for (int y = lo; y <= hi; ++y) {
-      const int l = ls[y - s.y_first], r = rs[y - t.y_first];
-      if (l < 0 || r < 0) continue;
-      const std::int64_t key = key_of(l, r);
-      if (is_true(key)) rows.push_back({key, y});
-    }
-    found.insert(found.end(), rows.begin(), rows.end());
-    score.points.predicted += std::max(0, hi - lo + 1);
-    score.points.correct += static_cast<long>(rows.size());
-    ++score.pairs.predicted;
-    if (hi < lo || 2 * static_cast<int>(rows.size()) <= hi - lo + 1) continue;
-    ++score.pairs.correct;
-    found_by_pairs.insert(found_by_pairs.end(), rows.begin(), rows.end());
-  }
-  for (auto* v : {&found, &found_by_pairs}) {
-    std::sort(v->begin(), v->end());
-    v->erase(std::unique(v->begin(), v->end()), v->end());
-  }
-  auto recovered = [](const std::vector<std::pair<std::int64_t, int>>& v, std::int64_t key, int y) {
-    return std::binary_search(v.begin(), v.end(), std::pair{key, y});
-  };
-  for (const std::int64_t key : true_pairs) {
-    const int l = static_cast<int>(key >> 32);
-    const int r = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffff));
-    const auto sl = left_truth.seen_rows.find(l), sr = right_truth.seen_rows.find(r);
-    if (sl == left_truth.seen_rows.end() || sr == right_truth.seen_rows.end()) continue;
-    int findable = 0, by_pairs = 0;
-    // Rows both sides were extracted on: a merge of two sorted lists.
+std::int64_t PairKey(int l, int r) {
+  return (static_cast<std::int64_t>(l) << 32) | static_cast<std::uint32_t>(r);
+}
+
+}  // namespace
+
+RowScorer::RowScorer(ExtractedTruth left, ExtractedTruth right, const SceneTruth& truth,
+                     const MatchScoreOptions& options)
+    : left_(std::move(left)), right_(std::move(right)), min_rows_(options.min_rows) {
+  for (const TruthPair& p : truth.pairs) true_pairs_.push_back(PairKey(p.left, p.right));
+  std::sort(true_pairs_.begin(), true_pairs_.end());
+  true_pairs_.erase(std::unique(true_pairs_.begin(), true_pairs_.end()), true_pairs_.end());
+  // Rows on which both sides of each true pair were extracted: a merge of two sorted lists.
+  findable_.assign(true_pairs_.size(), 0);
+  for (std::size_t k = 0; k < true_pairs_.size(); ++k) {
+    const int l = static_cast<int>(true_pairs_[k] >> 32);
+    const int r = static_cast<int>(static_cast<std::uint32_t>(true_pairs_[k] & 0xffffffff));
+    const auto sl = left_.seen_rows.find(l), sr = right_.seen_rows.find(r);
+    if (sl == left_.seen_rows.end() || sr == right_.seen_rows.end()) continue;
     auto a = sl->second.begin(), b = sr->second.begin();
     while (a != sl->second.end() && b != sr->second.end()) {
       if (*a < *b) {
@@ -215,16 +182,61 @@ RowScore ScoreRows(const ExtractedTruth& left_truth, const ExtractedTruth& right
       } else if (*b < *a) {
         ++b;
       } else {
-        ++findable;
-        score.points.found += recovered(found, key, *a) ? 1 : 0;
-        by_pairs += recovered(found_by_pairs, key, *a) ? 1 : 0;
+        ++findable_[k];
+        rows_ = std::max(rows_, *a + 1);
         ++a, ++b;
       }
     }
-    score.points.findable += findable;
-    if (findable < options.min_rows) continue;
+  }
+}
+
+RowScore RowScorer::Score(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                          std::span<const PredictedPair> predicted) const {
+  RowScore score;
+  // Rows recovered per true pair: one bit per (pair, row) for any correct row and for rows of
+  // correct pairs, so that a row two pairs cover counts once.
+  const std::size_t pairs = true_pairs_.size();
+  const std::size_t stride = static_cast<std::size_t>(rows_);
+  std::vector<char> any(pairs * stride, 0), by_pairs(pairs * stride, 0);
+  std::vector<int> found_by_pairs(pairs, 0);
+  std::vector<std::pair<int, int>> rows;  // (true pair index, row) of this pair's correct rows
+  for (const PredictedPair& p : predicted) {
+    const StripeSegment& s = left[p.left];
+    const StripeSegment& t = right[p.right];
+    const std::vector<int>& ls = left_.ids[p.left];
+    const std::vector<int>& rs = right_.ids[p.right];
+    const int lo = std::max(s.y_first, t.y_first);
+    const int hi = std::min(s.y_first + s.length(), t.y_first + t.length()) - 1;
+    rows.clear();
+    for (int y = lo; y <= hi; ++y) {
+      const int l = ls[y - s.y_first], r = rs[y - t.y_first];
+      if (l < 0 || r < 0) continue;
+      const auto it = std::lower_bound(true_pairs_.begin(), true_pairs_.end(), PairKey(l, r));
+      if (it == true_pairs_.end() || *it != PairKey(l, r)) continue;
+      rows.push_back({static_cast<int>(it - true_pairs_.begin()), y});
+    }
+    for (const auto& [k, y] : rows) {
+      // A correct row lies on rows both sides were extracted on, so within rows_.
+      char& bit = any[k * stride + y];
+      score.points.found += bit == 0 ? 1 : 0;
+      bit = 1;
+    }
+    score.points.predicted += std::max(0, hi - lo + 1);
+    score.points.correct += static_cast<long>(rows.size());
+    ++score.pairs.predicted;
+    if (hi < lo || 2 * static_cast<int>(rows.size()) <= hi - lo + 1) continue;
+    ++score.pairs.correct;
+    for (const auto& [k, y] : rows) {
+      char& bit = by_pairs[k * stride + y];
+      found_by_pairs[k] += bit == 0 ? 1 : 0;
+      bit = 1;
+    }
+  }
+  for (std::size_t k = 0; k < pairs; ++k) {
+    score.points.findable += findable_[k];
+    if (findable_[k] < min_rows_) continue;
     ++score.pairs.truth_pairs;
-    score.pairs.found += by_pairs >= std::min(options.min_rows, findable) ? 1 : 0;
+    score.pairs.found += found_by_pairs[k] >= std::min(min_rows_, findable_[k]) ? 1 : 0;
   }
   return score;
 }

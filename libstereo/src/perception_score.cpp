@@ -213,7 +213,7 @@ struct FrameScorer::State {
   const SceneTruth* truth;
   FrameScoreOptions options;
   MatchScoreOptions match;
-  ExtractedTruth left, right;
+  std::optional<RowScorer> rows;
   std::set<std::pair<int, int>> true_pairs;
   std::unordered_map<int, const TruthSegment*> by_id;
   Eigen::Matrix3d F;
@@ -246,9 +246,10 @@ FrameScorer::FrameScorer(const Scene& scene, const SceneStripes& stripes, const 
       return Eigen::Vector2d(p.x, p.y);
     };
   }
-  state->left = LookUpTruth(stripes.left.segments, truth.segments_left, match, match.left_to_truth);
-  state->right =
-      LookUpTruth(stripes.right.segments, truth.segments_right, match, match.right_to_truth);
+  state->rows.emplace(
+      LookUpTruth(stripes.left.segments, truth.segments_left, match, match.left_to_truth),
+      LookUpTruth(stripes.right.segments, truth.segments_right, match, match.right_to_truth), truth,
+      match);
   for (const TruthPair& p : truth.pairs) state->true_pairs.insert({p.left, p.right});
   for (const auto* side : {&truth.segments_left, &truth.segments_right}) {
     for (const TruthSegment& t : *side) state->by_id[t.id] = &t;
@@ -266,14 +267,13 @@ FrameScore FrameScorer::Score(const Perception& frame) const {
   const SceneStripes& stripes = *st.stripes;
   const SceneTruth& truth = *st.truth;
   const MatchScoreOptions& match = st.match;
-  const auto& lf = st.left.followed;
-  const auto& rf = st.right.followed;
+  const auto& lf = st.rows->left().followed;
+  const auto& rf = st.rows->right().followed;
   FrameScore score;
   std::vector<PredictedPair> predicted;
   predicted.reserve(frame.matched.pairs.size());
   for (const auto& p : frame.matched.pairs) predicted.push_back({p.left, p.right});
-  const RowScore rows = ScoreRows(st.left, st.right, stripes.left.segments, stripes.right.segments,
-                                  predicted, truth, match);
+  const RowScore rows = st.rows->Score(stripes.left.segments, stripes.right.segments, predicted);
   score.pairs = rows.pairs;
   score.points = rows.points;
   score.pairs_followed = ScorePairs(predicted, lf, rf, truth, match);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <unordered_map>
@@ -106,10 +107,23 @@ ExtractedTruth LookUpTruth(std::span<const StripeSegment> extracted,
                            std::span<const TruthSegment> truth, const MatchScoreOptions& options,
                            const PixelMap& to_truth = {});
 
-// ScoreRows with the lookups done already (the same result).
-RowScore ScoreRows(const ExtractedTruth& left_truth, const ExtractedTruth& right_truth,
-                   std::span<const StripeSegment> left, std::span<const StripeSegment> right,
-                   std::span<const PredictedPair> predicted, const SceneTruth& truth,
-                   const MatchScoreOptions& options = {});
+// ScoreRows for many pair sets against one extraction: the lookups and the findable rows are
+// computed once (the same result as ScoreRows).
+class RowScorer {
+ public:
+  RowScorer(ExtractedTruth left, ExtractedTruth right, const SceneTruth& truth,
+            const MatchScoreOptions& options = {});
+  RowScore Score(std::span<const StripeSegment> left, std::span<const StripeSegment> right,
+                 std::span<const PredictedPair> predicted) const;
+  const ExtractedTruth& left() const { return left_; }
+  const ExtractedTruth& right() const { return right_; }
+
+ private:
+  ExtractedTruth left_, right_;
+  int min_rows_ = 5;
+  std::vector<std::int64_t> true_pairs_;  // (left id, right id) keys, sorted
+  std::vector<int> findable_;             // per true pair
+  int rows_ = 0;                          // one past the last findable row
+};
 
 }  // namespace stereo
