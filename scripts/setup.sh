@@ -11,6 +11,8 @@ packages=(
   # libraries
   libopencv-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libpcl-dev
+  # the evaluation report (notebooks-export/)
+  python3-matplotlib python3-numpy
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )
