@@ -4,8 +4,10 @@
 # It renders the two evaluation sets when they are not there yet (tuning: seeds 5000..5099,
 # held out: 9000..9099, under $HMI_EVAL_SETS, default build/eval-sets; about a minute each),
 # scores every matcher on the held-out set, the paper's matcher exactly as written, sweeps the
-# weight simplex at step 0.05 on the tuning set, runs the benchmarks with JSON output, and draws
-# the report from those files (kept in build/report-data). About five minutes on two cores.
+# weight simplex at step 0.05 on the tuning set, scores the matchers against noise, stripe
+# count, baseline and clutter (30 scenes a level), runs the benchmarks with JSON output, and
+# draws the report from those files (kept in build/report-data). About ten minutes on two cores
+# the first time, five once the sets exist.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -23,6 +25,19 @@ mkdir -p "$sets" "$data"
   --json "$data/paper-as-written.json"
 "$tools/stripe-eval" --dataset "$sets/tune" --matcher paper --matcher ordered --sweep 0.05 \
   --json "$data/sweep-tune.json" --csv "$data/sweep-tune.csv"
+# Robustness: 30 scenes (seeds 9100..9129) per level of one parameter, the others at the
+# renderer's defaults (noise 2 DN, 40 stripes, baseline 0.12 m, 1..8 objects).
+robust=()
+for spec in noise:1 noise:2 noise:4 noise:8 stripes:30 stripes:40 stripes:60 \
+            baseline:0.08 baseline:0.12 baseline:0.2 objects:2 objects:5 objects:8; do
+  name=${spec%%:*}
+  value=${spec#*:}
+  set_dir="$sets/$name-$value"
+  [ -d "$set_dir" ] || "$tools/stripe-synth" --out "$set_dir" --seed 9100 --count 30 "--$name" "$value"
+  "$tools/stripe-eval" --dataset "$set_dir" --matcher paper --matcher ordered --quiet \
+    --json "$data/$name-$value.json" >/dev/null
+  robust+=(--robust "$name=$value=$data/$name-$value.json")
+done
 build/release/bench/bench_stripes --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_format=json >"$data/bench_stripes.json"
 build/release/bench/bench_match --benchmark_filter='Paper200|Scaling_Realistic' \
@@ -30,4 +45,5 @@ build/release/bench/bench_match --benchmark_filter='Paper200|Scaling_Realistic' 
   --benchmark_format=json >"$data/bench_match.json"
 /usr/bin/python3 notebooks-export/report.py --out notebooks-export/report \
   --eval "pipeline options=$data/held.json" --eval "the paper as written=$data/paper-as-written.json" \
-  --sweep "$data/sweep-tune.csv" --bench "$data/bench_stripes.json" --bench "$data/bench_match.json"
+  --sweep "$data/sweep-tune.csv" --bench "$data/bench_stripes.json" --bench "$data/bench_match.json" \
+  "${robust[@]}"

@@ -140,11 +140,48 @@ def bench_plots(benches, out):
     return pictures, table, times
 
 
+def robustness(items, out):
+    """Pair F1 and 3D RMS against each swept parameter, one line per matcher."""
+    by_param = {}
+    for item in items:
+        param, value, path = item.split("=", 2)
+        by_param.setdefault(param, []).append((float(value), load_json(path)))
+    pictures = []
+    for param, runs in by_param.items():
+        runs.sort(key=lambda r: r[0])
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.5))
+        matchers = sorted({r["matcher"] for _, d in runs for r in d["results"]})
+        for m in matchers:
+            xs, f1, rms = [], [], []
+            for value, d in runs:
+                for r in d["results"]:
+                    if r["matcher"] == m:
+                        xs.append(value)
+                        f1.append(r["f1"])
+                        rms.append(1000 * r.get("rms_3d_1m_m", r["rms_3d_m"]))
+            a1.plot(xs, f1, "o-", label=m)
+            a2.plot(xs, rms, "o-", label=m)
+        a1.set_xlabel(param)
+        a1.set_ylabel("pair F1")
+        a2.set_xlabel(param)
+        a2.set_ylabel("3D RMS about 1 m, mm")
+        a1.legend()
+        fig.suptitle(f"against {param} ({runs[0][1]['scenes']} scenes a level)")
+        fig.tight_layout()
+        name = f"robust-{param}.png"
+        fig.savefig(os.path.join(out, name), dpi=110)
+        plt.close(fig)
+        pictures.append(name)
+    return pictures
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--eval", action="append", default=[], help="stripe-eval JSON (LABEL=FILE)")
     p.add_argument("--sweep", action="append", default=[], help="stripe-eval --sweep CSV")
     p.add_argument("--bench", action="append", default=[], help="benchmark JSON")
+    p.add_argument("--robust", action="append", default=[],
+                   help="PARAM=VALUE=stripe-eval JSON: one level of a robustness curve")
     p.add_argument("--out", required=True, help="report folder")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -183,6 +220,8 @@ def main():
                 md += [f"## Weight sweep: {matcher} ({os.path.basename(path)}, {n} triples)", "",
                        f"Best: ({bx:.2f}, {by:.2f}, {1 - bx - by:.2f}), F1 {bf:.4f}.", "",
                        f"![{matcher} sweep]({name})", ""]
+    if a.robust:
+        md += ["## Robustness", ""] + [f"![{p}]({p})" for p in robustness(a.robust, a.out)] + [""]
     if a.bench:
         pictures, table, _ = bench_plots([load_json(b) for b in a.bench], a.out)
         md += ["## Speed (one core, medians)", ""]
