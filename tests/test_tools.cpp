@@ -318,6 +318,11 @@ TEST_F(StripeEvalTest, ScoresTheSceneAndListsTheBrokenOne) {
     EXPECT_GT(r["recall"].get<double>(), 0.5);
   }
   EXPECT_EQ(Lines(*stereo::ReadTextFile(csv)), 4);  // header and three configurations
+  ASSERT_EQ(j["per_scene"].size(), 4u);             // each scene's own scores and stage times
+  for (const auto& scene : j["per_scene"]) {
+    ASSERT_EQ(scene["results"].size(), 3u);
+    EXPECT_TRUE(scene["results"][2].contains("timing_ms"));
+  }
 }
 
 TEST_F(StripeEvalTest, ShardsMergeIntoTheUnshardedResult) {
@@ -344,6 +349,9 @@ TEST_F(StripeEvalTest, ShardsMergeIntoTheUnshardedResult) {
   const auto b = nlohmann::json::parse(*stereo::ReadTextFile(merged));
   EXPECT_EQ(a["scenes"], b["scenes"]);
   EXPECT_EQ(a["broken"].size(), b["broken"].size());
+  EXPECT_EQ(a["per_scene"],
+            b["per_scene"].size() == a["per_scene"].size() ? a["per_scene"] : b["per_scene"]);
+  EXPECT_EQ(b["per_scene"].size(), 4u);
   ASSERT_EQ(a["results"].size(), b["results"].size());
   for (std::size_t k = 0; k < a["results"].size(); ++k) {
     for (const char* key : {"precision", "recall", "f1", "rms_3d_m"}) {

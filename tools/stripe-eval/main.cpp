@@ -55,14 +55,16 @@ struct Totals {
   long points_1m = 0;
   stereo::BlobScore blobs;
   std::vector<double> total_ms;  // per scene: matching + triangulation + segmentation
+  std::vector<double> matching_ms, triangulation_ms, segmentation_ms;  // per scene
 };
 
 struct SceneOutcome {
   std::string name;
   std::string broken;  // reason, or empty
   double extraction_ms = 0.0;
-  std::vector<stereo::FrameScore> scores;  // one per config
-  std::vector<double> recover_ms;          // one per config
+  std::vector<stereo::FrameScore> scores;        // one per config
+  std::vector<double> recover_ms;                // one per config
+  std::vector<stereo::PerceptionTiming> timing;  // one per config
 };
 
 std::vector<fs::path> ListScenes(const fs::path& dataset) {
@@ -113,6 +115,7 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
     out.scores.push_back(scorer.Score(*frame));
     out.recover_ms.push_back(frame->timing.matching_ms + frame->timing.triangulation_ms +
                              frame->timing.segmentation_ms);
+    out.timing.push_back(frame->timing);
   }
   return out;
 }
@@ -151,6 +154,9 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
       {"rms_3d_1m_m",
        t.points_1m > 0 ? std::sqrt(t.squared_error_1m_m2 / double(t.points_1m)) : 0.0},
       {"time_ms_median", stereo::Median(t.total_ms)},
+      {"timing_ms_median", json::object({{"matching", stereo::Median(t.matching_ms)},
+                                         {"triangulation", stereo::Median(t.triangulation_ms)},
+                                         {"segmentation", stereo::Median(t.segmentation_ms)}})},
       {"sums",
        {{"predicted", t.pairs.predicted},
         {"correct", t.pairs.correct},
@@ -164,7 +170,10 @@ json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
         {"points_3d", t.points_3d},
         {"squared_error_1m_m2", t.squared_error_1m_m2},
         {"points_1m", t.points_1m},
-        {"time_ms", t.total_ms}}}};
+        {"time_ms", t.total_ms},
+        {"matching_ms", t.matching_ms},
+        {"triangulation_ms", t.triangulation_ms},
+        {"segmentation_ms", t.segmentation_ms}}}};
   if (with_blobs) {
     r["blobs"] = BlobsJson(t.blobs);
     r["sums"]["blob_errors"] = {{"centroid_m", t.blobs.centroid_error_m},
@@ -200,7 +209,11 @@ int WriteOutputs(const json& out, const fs::path& json_out, const fs::path& csv_
 }
 
 void PrintSummary(const json& out) {
-  std::printf("%d scenes evaluated, %zu broken\n", out["scenes"].get<int>(), out["broken"].size());
+  std::printf("%d scenes evaluated, %zu broken", out["scenes"].get<int>(), out["broken"].size());
+  if (out.contains("extraction_ms_median")) {
+    std::printf("; extraction %.2f ms a scene (median)", out["extraction_ms_median"].get<double>());
+  }
+  std::printf("\n");
   for (const auto& b : out["broken"]) {
     std::printf("  broken: %s: %s\n", b["scene"].get<std::string>().c_str(),
                 b["reason"].get<std::string>().c_str());
@@ -234,6 +247,14 @@ void PrintSummary(const json& out) {
           1000 * b["centroid_error_m_median"].get<double>(),
           1000 * b["height_error_m_median"].get<double>(), b["yaw_error_deg_median"].get<double>());
     }
+    if (r.contains("timing_ms_median")) {
+      const auto& t = r["timing_ms_median"];
+      std::printf(
+          "\n           time per scene (medians): matching %.3f ms, triangulation %.3f ms, "
+          "segmentation %.3f ms",
+          t["matching"].get<double>(), t["triangulation"].get<double>(),
+          t["segmentation"].get<double>());
+    }
     std::printf("\n");
   };
   if (all) {
@@ -261,6 +282,7 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
   std::vector<std::string> order;
   int scenes = 0;
   json broken = json::array();
+  json per_scene = json::array();
   for (const auto& part : parts) {
     const auto text = stereo::ReadTextFile(part);
     if (!text) return tools::BadInput(kTool, text.error().message);
@@ -269,6 +291,9 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
       j = json::parse(*text);
       scenes += j.at("scenes").get<int>();
       for (const auto& b : j.at("broken")) broken.push_back(b);
+      if (j.contains("per_scene")) {
+        for (const auto& p : j["per_scene"]) per_scene.push_back(p);
+      }
       for (const auto& r : j.at("results")) {
         const std::string key = r.at("matcher").get<std::string>() + r.at("weights").dump();
         if (!results.count(key)) {
@@ -290,7 +315,9 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
         for (const char* k : {"squared_error_3d_m2", "squared_error_1m_m2"}) {
           into[k] = into.at(k).get<double>() + from.at(k).get<double>();
         }
-        for (const auto& t : from.at("time_ms")) into["time_ms"].push_back(t);
+        for (const char* k : {"time_ms", "matching_ms", "triangulation_ms", "segmentation_ms"}) {
+          for (const auto& t : from.at(k)) into[k].push_back(t);
+        }
         if (into.contains("blob_errors") != from.contains("blob_errors")) {
           return tools::BadInput(kTool, part.string() + ": blobs scored in some parts only");
         }
@@ -334,6 +361,10 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
     r["rms_3d_1m_m"] =
         n1 > 0 ? std::sqrt(s["squared_error_1m_m2"].get<double>() / double(n1)) : 0.0;
     r["time_ms_median"] = stereo::Median(s["time_ms"].get<std::vector<double>>());
+    for (const char* k : {"matching", "triangulation", "segmentation"}) {
+      r["timing_ms_median"][k] =
+          stereo::Median(s[std::string(k) + "_ms"].get<std::vector<double>>());
+    }
     if (s.contains("blob_errors")) {
       r["blobs"]["centroid_error_m_median"] =
           stereo::Median(s["blob_errors"]["centroid_m"].get<std::vector<double>>());
@@ -345,6 +376,12 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
     out_results.push_back(r);
   }
   merged = {{"scenes", scenes}, {"results", out_results}, {"broken", broken}};
+  if (!per_scene.empty()) {
+    std::sort(per_scene.begin(), per_scene.end(), [](const json& a, const json& b) {
+      return a["scene"].get<std::string>() < b["scene"].get<std::string>();
+    });
+    merged["per_scene"] = per_scene;
+  }
   PrintSummary(merged);
   return WriteOutputs(merged, json_out, csv_out);
 }
@@ -363,6 +400,7 @@ int main(int argc, char** argv) {
   std::string shard;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool blobs_flag = false, no_blobs = false, quiet = false;
+  bool per_scene_flag = false, no_per_scene = false;
   PerceptionFlags flags;
   tools::AddPerceptionFlags(app, flags);
   app.add_option("--dataset", dataset, "a dataset folder (scene folders inside) or one scene");
@@ -373,6 +411,9 @@ int main(int argc, char** argv) {
   app.add_flag("--blobs", blobs_flag, "score blobs even in a sweep");
   app.add_flag("--no-blobs", no_blobs, "do not segment or score blobs");
   app.add_flag("--quiet", quiet, "no progress bar");
+  app.add_flag("--per-scene", per_scene_flag,
+               "write each scene's scores (the default up to 12 configurations)");
+  app.add_flag("--no-per-scene", no_per_scene, "write the aggregate only");
   app.add_option("--json", json_out, "write the results here");
   app.add_option("--csv", csv_out, "write one line per configuration here");
   auto* merge = app.add_subcommand("merge", "adds up the JSON of shards into one result");
@@ -484,6 +525,9 @@ int main(int argc, char** argv) {
       totals[c].points_1m += s.points_1m;
       totals[c].blobs += s.blobs;
       totals[c].total_ms.push_back(o.recover_ms[c]);
+      totals[c].matching_ms.push_back(o.timing[c].matching_ms);
+      totals[c].triangulation_ms.push_back(o.timing[c].triangulation_ms);
+      totals[c].segmentation_ms.push_back(o.timing[c].segmentation_ms);
     }
   }
   json results = json::array();
@@ -496,6 +540,38 @@ int main(int argc, char** argv) {
               {"extraction_ms_median", stereo::Median(extraction_ms)},
               {"results", results},
               {"broken", broken}};
+  if (per_scene_flag || (!no_per_scene && configs.size() <= 12)) {
+    json scenes_out = json::array();
+    for (const auto& o : outcomes) {
+      if (!o.broken.empty()) continue;
+      json rows = json::array();
+      for (std::size_t c = 0; c < configs.size(); ++c) {
+        const auto& sc = o.scores[c];
+        const auto& tm = o.timing[c];
+        json r = {
+            {"matcher", stereo::MatcherName(configs[c].matcher)},
+            {"weights", configs[c].alpha},
+            {"precision", sc.pairs.precision()},
+            {"recall", sc.pairs.recall()},
+            {"f1", sc.pairs.f1()},
+            {"points", {{"precision", sc.points.precision()}, {"recall", sc.points.recall()}}},
+            {"rms_3d_m", sc.rms_3d_m()},
+            {"timing_ms",
+             {{"matching", tm.matching_ms},
+              {"triangulation", tm.triangulation_ms},
+              {"segmentation", tm.segmentation_ms}}}};
+        if (score_blobs) {
+          r["blobs"] = {{"objects", sc.blobs.objects},
+                        {"whole", sc.blobs.whole},
+                        {"spurious", sc.blobs.spurious}};
+        }
+        rows.push_back(r);
+      }
+      scenes_out.push_back(
+          {{"scene", o.name}, {"extraction_ms", o.extraction_ms}, {"results", rows}});
+    }
+    out["per_scene"] = scenes_out;
+  }
   PrintSummary(out);
   if (const int code = WriteOutputs(out, json_out, csv_out); code != tools::kExitOk) return code;
   return evaluated > 0 ? tools::kExitOk : tools::kExitBadInput;
