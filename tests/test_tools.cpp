@@ -349,9 +349,13 @@ TEST_F(StripeEvalTest, ShardsMergeIntoTheUnshardedResult) {
   const auto b = nlohmann::json::parse(*stereo::ReadTextFile(merged));
   EXPECT_EQ(a["scenes"], b["scenes"]);
   EXPECT_EQ(a["broken"].size(), b["broken"].size());
-  EXPECT_EQ(a["per_scene"],
-            b["per_scene"].size() == a["per_scene"].size() ? a["per_scene"] : b["per_scene"]);
-  EXPECT_EQ(b["per_scene"].size(), 4u);
+  // The parts' scenes, in name order, with the same scores (timings differ run to run).
+  ASSERT_EQ(b["per_scene"].size(), 4u);
+  ASSERT_EQ(a["per_scene"].size(), b["per_scene"].size());
+  for (std::size_t k = 0; k < a["per_scene"].size(); ++k) {
+    EXPECT_EQ(a["per_scene"][k]["scene"], b["per_scene"][k]["scene"]);
+    EXPECT_EQ(a["per_scene"][k]["results"][0]["f1"], b["per_scene"][k]["results"][0]["f1"]);
+  }
   ASSERT_EQ(a["results"].size(), b["results"].size());
   for (std::size_t k = 0; k < a["results"].size(); ++k) {
     for (const char* key : {"precision", "recall", "f1", "rms_3d_m"}) {
