@@ -74,6 +74,37 @@ def precision_recall(evals, out):
     return "precision-recall.png"
 
 
+def frame_time(evals, out):
+    """The whole frame's time (extraction + each stage) per scene against its segment count."""
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    drawn = False
+    for label, data in evals:
+        per = data.get("per_scene", [])
+        if not per:
+            continue
+        for k, r0 in enumerate(per[0]["results"]):
+            xs, ys = [], []
+            for scene in per:
+                r = scene["results"][k]
+                t = r["timing_ms"]
+                xs.append(scene["segments"])
+                ys.append(scene["extraction_ms"] + t["matching"] + t["triangulation"] +
+                          t["segmentation"])
+            ax.plot(xs, ys, "o", ms=4, alpha=0.7, label=f"{r0['matcher']} ({label})")
+            drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("stripe segments in the frame (left + right)")
+    ax.set_ylabel("ms per frame (one core, in stripe-eval)")
+    ax.set_title("time per frame against segment count")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "frame-time.png"), dpi=110)
+    plt.close(fig)
+    return "frame-time.png"
+
+
 def medians(bench):
     """name -> median real time in microseconds (aggregates when present, else the runs)."""
     out = {}
@@ -207,6 +238,11 @@ def main():
                     f"{b.get('whole', '-')} / {b.get('objects', '-')} | "
                     f"{b.get('scenes_whole', '-')} / {b.get('scenes', '-')} |")
         md += ["", f"![precision and recall]({precision_recall(evals, a.out)})", ""]
+        picture = frame_time(evals[:1], a.out)
+        if picture:
+            md += ["Time per frame of each scene (stripe-eval runs scenes on both cores at once, so "
+                   "these run slower than the one-core benchmark below):", "",
+                   f"![time per frame]({picture})", ""]
     for path in a.sweep:
         try:
             with open(path) as f:

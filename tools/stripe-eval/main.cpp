@@ -65,6 +65,7 @@ struct SceneOutcome {
   std::vector<stereo::FrameScore> scores;        // one per config
   std::vector<double> recover_ms;                // one per config
   std::vector<stereo::PerceptionTiming> timing;  // one per config
+  int segments = 0;                              // left and right together
 };
 
 std::vector<fs::path> ListScenes(const fs::path& dataset) {
@@ -100,6 +101,7 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
     return out;
   }
   out.extraction_ms = stripes->extraction_ms;
+  out.segments = static_cast<int>(stripes->left.segments.size() + stripes->right.segments.size());
   const stereo::FrameScorer scorer(*scene, *stripes, *truth);
   for (const Config& c : configs) {
     stereo::PerceptionOptions options = base;
@@ -567,8 +569,10 @@ int main(int argc, char** argv) {
         }
         rows.push_back(r);
       }
-      scenes_out.push_back(
-          {{"scene", o.name}, {"extraction_ms", o.extraction_ms}, {"results", rows}});
+      scenes_out.push_back({{"scene", o.name},
+                            {"segments", o.segments},
+                            {"extraction_ms", o.extraction_ms},
+                            {"results", rows}});
     }
     out["per_scene"] = scenes_out;
   }
