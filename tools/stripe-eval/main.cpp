@@ -565,7 +565,12 @@ int main(int argc, char** argv) {
         if (score_blobs) {
           r["blobs"] = {{"objects", sc.blobs.objects},
                         {"whole", sc.blobs.whole},
-                        {"spurious", sc.blobs.spurious}};
+                        {"missed", sc.blobs.missed},
+                        {"split", sc.blobs.split},
+                        {"merged", sc.blobs.merged},
+                        {"spurious", sc.blobs.spurious},
+                        {"centroid_error_m_median", stereo::Median(sc.blobs.centroid_error_m)},
+                        {"yaw_error_deg_median", stereo::Median(sc.blobs.yaw_error_deg)}};
         }
         rows.push_back(r);
       }
