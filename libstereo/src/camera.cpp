@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -72,6 +73,25 @@ Matrix34d ComposeProjection(const Eigen::Matrix3d& K, const Eigen::Matrix3d& cam
   Matrix34d Rt;
   Rt << camera_from_world_R, camera_from_world_t;
   return K * Rt;
+}
+
+bool HasDistortion(const CameraModel& camera) {
+  if (!camera.dist) return false;
+  return std::any_of(camera.dist->begin(), camera.dist->end(), [](double k) { return k != 0.0; });
+}
+
+std::optional<ScaledPair> RowAlignedPair(const Matrix34d& P_left, const Matrix34d& P_right,
+                                         double tolerance) {
+  const double scale_l = P_left.block<1, 3>(2, 0).norm();
+  const double scale_r = P_right.block<1, 3>(2, 0).norm();
+  if (!(scale_l > 0.0) || !(scale_r > 0.0)) return std::nullopt;
+  ScaledPair pair{P_left / scale_l, P_right / scale_r};
+  const double size = pair.left.norm();
+  if ((pair.left.row(1) - pair.right.row(1)).norm() > tolerance * size ||
+      (pair.left.row(2) - pair.right.row(2)).norm() > tolerance * size) {
+    return std::nullopt;
+  }
+  return pair;
 }
 
 Eigen::Vector3d CameraCentre(const Matrix34d& P) {

@@ -65,22 +65,7 @@ int TruthAtPixel(const RowIndex& rows, const PixelMap& to_truth, int y, double x
 std::vector<int> FollowedTruth(std::span<const StripeSegment> extracted,
                                std::span<const TruthSegment> truth,
                                const MatchScoreOptions& options, const PixelMap& to_truth) {
-  const RowIndex rows = IndexRows(truth);
-  std::vector<int> follows;
-  follows.reserve(extracted.size());
-  for (const StripeSegment& s : extracted) {
-    std::unordered_map<int, int> votes;
-    for (int i = 0; i < s.length(); ++i) {
-      const int id = TruthAtPixel(rows, to_truth, s.y_first + i, s.x[i], options.tolerance_px);
-      if (id >= 0) ++votes[id];
-    }
-    int chosen = -1, most = 0;
-    for (const auto& [id, count] : votes) {
-      if (count > most || (count == most && id < chosen)) most = count, chosen = id;
-    }
-    follows.push_back(chosen);
-  }
-  return follows;
+  return LookUpTruth(extracted, truth, options, to_truth).followed;
 }
 
 PairScore ScorePairs(std::span<const PredictedPair> predicted, std::span<const int> left_follows,

@@ -162,11 +162,7 @@ std::optional<double> TruthX(const TruthSegment& t, double y) {
 using Undistort = std::function<Eigen::Vector2d(const Eigen::Vector2d&)>;
 
 Undistort UndistortOf(const CameraModel& camera) {
-  bool distorted = false;
-  if (camera.dist) {
-    for (const double k : *camera.dist) distorted = distorted || k != 0.0;
-  }
-  if (!distorted || !camera.K) return [](const Eigen::Vector2d& p) { return p; };
+  if (!HasDistortion(camera) || !camera.K) return [](const Eigen::Vector2d& p) { return p; };
   cv::Mat K(3, 3, CV_64F), D(1, 5, CV_64F);
   for (int i = 0; i < 9; ++i) K.at<double>(i / 3, i % 3) = (*camera.K)(i / 3, i % 3);
   for (int i = 0; i < 5; ++i) D.at<double>(i) = (*camera.dist)[i];

@@ -60,23 +60,10 @@ cv::Point2d Lookup(const cv::Mat& map_x, const cv::Mat& map_y, double x, double 
 }  // namespace
 
 bool IsRectified(const Scene& scene) {
-  for (const auto* c : {&scene.left, &scene.right}) {
-    if (c->dist) {
-      for (const double k : *c->dist) {
-        if (k != 0.0) return false;
-      }
-    }
-  }
-  const double scale_l = scene.left.P.block<1, 3>(2, 0).norm();
-  const double scale_r = scene.right.P.block<1, 3>(2, 0).norm();
-  if (!(scale_l > 0.0) || !(scale_r > 0.0)) return false;
-  const Matrix34d L = scene.left.P / scale_l, R = scene.right.P / scale_r;
-  const double size = L.norm();
-  if ((L.row(1) - R.row(1)).norm() > 1e-6 * size || (L.row(2) - R.row(2)).norm() > 1e-6 * size) {
-    return false;
-  }
+  if (HasDistortion(scene.left) || HasDistortion(scene.right)) return false;
+  const auto pair = RowAlignedPair(scene.left.P, scene.right.P, 1e-6);
   // The right camera along +x: a nearer point has the larger disparity x_left - x_right > 0.
-  return L(0, 3) - R(0, 3) > 0.0;
+  return pair && pair->left(0, 3) - pair->right(0, 3) > 0.0;
 }
 
 cv::Point2d Rectification::LeftOriginal(double x, double y) const {

@@ -35,15 +35,10 @@ struct Reprojection {
 
 std::optional<Reprojection> RectifiedReprojection(const Matrix34d& P_left,
                                                   const Matrix34d& P_right) {
-  const double scale_l = P_left.block<1, 3>(2, 0).norm();
-  const double scale_r = P_right.block<1, 3>(2, 0).norm();
-  if (!(scale_l > 0.0) || !(scale_r > 0.0)) return std::nullopt;
-  const Matrix34d L = P_left / scale_l;
-  const Matrix34d R = P_right / scale_r;
-  const double size = L.norm();
-  if ((L.row(1) - R.row(1)).norm() > 1e-9 * size || (L.row(2) - R.row(2)).norm() > 1e-9 * size) {
-    return std::nullopt;
-  }
+  const auto pair = RowAlignedPair(P_left, P_right, 1e-9);
+  if (!pair) return std::nullopt;
+  const Matrix34d& L = pair->left;
+  const Matrix34d& R = pair->right;
   Eigen::Matrix4d H;
   H.row(0) = L.row(0);
   H.row(1) = L.row(1);
@@ -107,34 +102,9 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
                                              bool refine) {
   std::vector<StripePolyline> polylines;
   polylines.reserve(pairs.size());
+  // A rectified pair's rows go through its reprojection matrix (the linear solution, met
+  // exactly: no reprojection error); any other pair, or refinement, through TriangulatePoint.
   const auto fast = refine ? std::nullopt : RectifiedReprojection(P_left, P_right);
-  if (fast) {
-    const Eigen::Matrix4d& Q = fast->Q;
-    for (const SegmentPairIndex& pair : pairs) {
-      const StripeSegment& l = left[pair.left];
-      const StripeSegment& r = right[pair.right];
-      const int y0 = std::max(l.y_first, r.y_first), y1 = std::min(l.y_last(), r.y_last());
-      if (y1 < y0) continue;
-      StripePolyline polyline;
-      polyline.left = pair.left;
-      polyline.right = pair.right;
-      polyline.y_first = y0;
-      polyline.points.reserve(y1 - y0 + 1);
-      for (int y = y0; y <= y1; ++y) {
-        const double x = l.x_at(y);
-        const Eigen::Vector4d h = Q * Eigen::Vector4d(x, y, x - r.x_at(y), 1.0);
-        if (!(h.w() != 0.0)) break;
-        const Eigen::Vector3d X = h.head<3>() / h.w();
-        if (!(fast->depth_row.head<3>().dot(X) + fast->depth_row.w() > 0.0) || !X.allFinite()) {
-          break;  // a row behind the cameras ends the polyline, as below
-        }
-        polyline.points.push_back(X);
-      }
-      if (polyline.points.empty()) continue;
-      polylines.push_back(std::move(polyline));  // rms_reprojection_px: 0, the rows are met
-    }
-    return polylines;
-  }
   for (const SegmentPairIndex& pair : pairs) {
     const StripeSegment& l = left[pair.left];
     const StripeSegment& r = right[pair.right];
@@ -144,10 +114,23 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
     polyline.left = pair.left;
     polyline.right = pair.right;
     polyline.y_first = y0;
+    polyline.points.reserve(y1 - y0 + 1);
     double squared = 0.0;
     for (int y = y0; y <= y1; ++y) {
+      // A row behind a camera ends the polyline: later rows are no better.
+      if (fast) {
+        const double x = l.x_at(y);
+        const Eigen::Vector4d h = fast->Q * Eigen::Vector4d(x, y, x - r.x_at(y), 1.0);
+        if (!(h.w() != 0.0)) break;
+        const Eigen::Vector3d X = h.head<3>() / h.w();
+        if (!(fast->depth_row.head<3>().dot(X) + fast->depth_row.w() > 0.0) || !X.allFinite()) {
+          break;
+        }
+        polyline.points.push_back(X);
+        continue;
+      }
       const auto point = TriangulatePoint(P_left, {l.x_at(y), y}, P_right, {r.x_at(y), y}, refine);
-      if (!point) break;  // a row behind a camera ends the polyline: later rows are no better
+      if (!point) break;
       polyline.points.push_back(point->point_in_world);
       squared += point->reprojection_error_px * point->reprojection_error_px;
     }

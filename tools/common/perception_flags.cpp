@@ -1,5 +1,8 @@
 #include "perception_flags.hpp"
 
+#include <map>
+#include <string>
+
 namespace tools {
 
 void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
@@ -7,17 +10,31 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
   app.add_option("--weights", flags.weights, "alpha for x position, y position, length: a,b,c")
       ->delimiter(',')
       ->expected(3);
-  app.add_option("--epipolar", flags.epipolar, "endpoints (the paper's) | overlap")
-      ->capture_default_str();
-  app.add_option("--conflict", flags.conflict,
+  // The rule options name their choices; CLI11 turns the word into the enum (or refuses it).
+  using stereo::ConflictRule, stereo::EpipolarRule, stereo::PenaltyRule, stereo::Uniqueness;
+  app.add_option("--epipolar", o.match.epipolar, "endpoints (the paper's) | overlap")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, EpipolarRule>{
+          {"endpoints", EpipolarRule::kEndPoints}, {"overlap", EpipolarRule::kRowOverlap}}))
+      ->option_text("endpoints|overlap=overlap")
+      ->default_str("overlap");
+  app.add_option("--conflict", o.match.conflict,
                  "the paper matcher's conflicts: regret (the paper's 2x2 rule) | lower")
-      ->capture_default_str();
-  app.add_option("--penalties", flags.penalties,
+      ->transform(CLI::CheckedTransformer(std::map<std::string, ConflictRule>{
+          {"regret", ConflictRule::kRegret}, {"lower", ConflictRule::kLowerPenalty}}))
+      ->option_text("regret|lower=lower")
+      ->default_str("lower");
+  app.add_option("--penalties", o.match.penalties,
                  "paper (end-point midpoints, lengths) | shared (shared rows; see match.hpp)")
-      ->capture_default_str();
-  app.add_option("--uniqueness", flags.uniqueness,
+      ->transform(CLI::CheckedTransformer(std::map<std::string, PenaltyRule>{
+          {"paper", PenaltyRule::kPaper}, {"shared", PenaltyRule::kSharedRows}}))
+      ->option_text("paper|shared=shared")
+      ->default_str("shared");
+  app.add_option("--uniqueness", o.match.uniqueness,
                  "ordered matcher: segment (one-to-one) | row (one partner per row)")
-      ->capture_default_str();
+      ->transform(CLI::CheckedTransformer(std::map<std::string, Uniqueness>{
+          {"segment", Uniqueness::kSegment}, {"row", Uniqueness::kRow}}))
+      ->option_text("segment|row=row")
+      ->default_str("row");
   app.add_option("--max-height", o.max_height_m,
                  "working volume: nothing higher above the table than this, metres")
       ->capture_default_str();
@@ -47,37 +64,6 @@ stereo::Expected<stereo::PerceptionOptions> PerceptionOptionsFrom(const Percepti
   stereo::PerceptionOptions o = flags.options;
   if (!flags.weights.empty())
     o.match.alpha = {flags.weights[0], flags.weights[1], flags.weights[2]};
-  if (flags.epipolar == "overlap") {
-    o.match.epipolar = stereo::EpipolarRule::kRowOverlap;
-  } else if (flags.epipolar == "endpoints") {
-    o.match.epipolar = stereo::EpipolarRule::kEndPoints;
-  } else {
-    return stereo::Unexpected("--epipolar must be endpoints or overlap (got '" + flags.epipolar +
-                              "')");
-  }
-  if (flags.conflict == "lower") {
-    o.match.conflict = stereo::ConflictRule::kLowerPenalty;
-  } else if (flags.conflict == "regret") {
-    o.match.conflict = stereo::ConflictRule::kRegret;
-  } else {
-    return stereo::Unexpected("--conflict must be regret or lower (got '" + flags.conflict + "')");
-  }
-  if (flags.penalties == "shared") {
-    o.match.penalties = stereo::PenaltyRule::kSharedRows;
-  } else if (flags.penalties == "paper") {
-    o.match.penalties = stereo::PenaltyRule::kPaper;
-  } else {
-    return stereo::Unexpected("--penalties must be paper or shared (got '" + flags.penalties +
-                              "')");
-  }
-  if (flags.uniqueness == "row") {
-    o.match.uniqueness = stereo::Uniqueness::kRow;
-  } else if (flags.uniqueness == "segment") {
-    o.match.uniqueness = stereo::Uniqueness::kSegment;
-  } else {
-    return stereo::Unexpected("--uniqueness must be segment or row (got '" + flags.uniqueness +
-                              "')");
-  }
   o.use_working_volume = !flags.paper_window;
   o.table_first = flags.table_first;
   if (auto v = o.Validate(); !v) return v.error();

@@ -14,10 +14,6 @@ namespace tools {
 struct PerceptionFlags {
   stereo::PerceptionOptions options;
   std::vector<double> weights;  // empty: the defaults
-  std::string epipolar = "overlap";
-  std::string conflict = "lower";
-  std::string penalties = "shared";
-  std::string uniqueness = "row";
   bool table_first = false;
   bool paper_window = false;
 };

@@ -19,6 +19,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -278,9 +279,75 @@ std::vector<std::array<double, 3>> Simplex(double step) {
   return out;
 }
 
+// A result line read back: its configuration and the sums ResultJson wrote (json exceptions on
+// missing keys).
+std::pair<Config, Totals> FromJson(const json& r) {
+  Config c;
+  const auto matcher = stereo::ParseMatcher(r.at("matcher").get<std::string>());
+  if (!matcher) throw std::invalid_argument(matcher.error().message);
+  c.matcher = *matcher;
+  c.alpha = r.at("weights").get<std::array<double, 3>>();
+  const json& s = r.at("sums");
+  Totals t;
+  t.pairs = {s.at("predicted").get<int>(), s.at("correct").get<int>(),
+             s.at("truth_pairs").get<int>(), s.at("found").get<int>()};
+  const json& p = s.at("points");
+  t.points = {p.at(0).get<long>(), p.at(1).get<long>(), p.at(2).get<long>(), p.at(3).get<long>()};
+  const json& f = s.at("followed");
+  t.pairs_followed = {f.at(0).get<int>(), f.at(1).get<int>(), f.at(2).get<int>(),
+                      f.at(3).get<int>()};
+  t.squared_error_3d_m2 = s.at("squared_error_3d_m2").get<double>();
+  t.points_3d = s.at("points_3d").get<long>();
+  t.squared_error_1m_m2 = s.at("squared_error_1m_m2").get<double>();
+  t.points_1m = s.at("points_1m").get<long>();
+  t.total_ms = s.at("time_ms").get<std::vector<double>>();
+  t.matching_ms = s.at("matching_ms").get<std::vector<double>>();
+  t.triangulation_ms = s.at("triangulation_ms").get<std::vector<double>>();
+  t.segmentation_ms = s.at("segmentation_ms").get<std::vector<double>>();
+  if (s.contains("blob_errors")) {
+    const json& b = r.at("blobs");
+    t.blobs.objects = b.at("objects").get<int>();
+    t.blobs.whole = b.at("whole").get<int>();
+    t.blobs.missed = b.at("missed").get<int>();
+    t.blobs.split = b.at("split").get<int>();
+    t.blobs.merged = b.at("merged").get<int>();
+    t.blobs.spurious = b.at("spurious").get<int>();
+    t.blobs.scenes = b.at("scenes").get<int>();
+    t.blobs.scenes_whole = b.at("scenes_whole").get<int>();
+    const json& e = s.at("blob_errors");
+    t.blobs.centroid_error_m = e.at("centroid_m").get<std::vector<double>>();
+    t.blobs.height_error_m = e.at("height_m").get<std::vector<double>>();
+    t.blobs.yaw_error_deg = e.at("yaw_deg").get<std::vector<double>>();
+  }
+  return {c, t};
+}
+
+Totals& operator+=(Totals& into, const Totals& from) {
+  into.pairs += from.pairs;
+  into.points += from.points;
+  into.pairs_followed += from.pairs_followed;
+  into.squared_error_3d_m2 += from.squared_error_3d_m2;
+  into.points_3d += from.points_3d;
+  into.squared_error_1m_m2 += from.squared_error_1m_m2;
+  into.points_1m += from.points_1m;
+  into.blobs += from.blobs;
+  for (auto [to, add] : {std::pair{&into.total_ms, &from.total_ms},
+                         {&into.matching_ms, &from.matching_ms},
+                         {&into.triangulation_ms, &from.triangulation_ms},
+                         {&into.segmentation_ms, &from.segmentation_ms}}) {
+    to->insert(to->end(), add->begin(), add->end());
+  }
+  return into;
+}
+
 int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs::path& csv_out) {
   json merged;
-  std::map<std::string, json> results;  // key: matcher + weights
+  struct Merged {
+    Config config;
+    Totals totals;
+    bool blobs = false;
+  };
+  std::map<std::string, Merged> results;  // key: matcher + weights
   std::vector<std::string> order;
   int scenes = 0;
   json broken = json::array();
@@ -288,9 +355,8 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
   for (const auto& part : parts) {
     const auto text = stereo::ReadTextFile(part);
     if (!text) return tools::BadInput(kTool, text.error().message);
-    json j;
     try {
-      j = json::parse(*text);
+      const json j = json::parse(*text);
       scenes += j.at("scenes").get<int>();
       for (const auto& b : j.at("broken")) broken.push_back(b);
       if (j.contains("per_scene")) {
@@ -298,84 +364,26 @@ int Merge(const std::vector<fs::path>& parts, const fs::path& json_out, const fs
       }
       for (const auto& r : j.at("results")) {
         const std::string key = r.at("matcher").get<std::string>() + r.at("weights").dump();
+        const auto [config, totals] = FromJson(r);
+        const bool blobs = r.at("sums").contains("blob_errors");
         if (!results.count(key)) {
-          results[key] = r;
+          results[key] = {config, totals, blobs};
           order.push_back(key);
           continue;
         }
-        json& into = results[key]["sums"];
-        const json& from = r.at("sums");
-        for (const char* k :
-             {"predicted", "correct", "truth_pairs", "found", "points_3d", "points_1m"}) {
-          into[k] = into.at(k).get<long>() + from.at(k).get<long>();
-        }
-        for (const char* k : {"points", "followed"}) {
-          for (int i = 0; i < 4; ++i) {
-            into[k][i] = into.at(k).at(i).get<long>() + from.at(k).at(i).get<long>();
-          }
-        }
-        for (const char* k : {"squared_error_3d_m2", "squared_error_1m_m2"}) {
-          into[k] = into.at(k).get<double>() + from.at(k).get<double>();
-        }
-        for (const char* k : {"time_ms", "matching_ms", "triangulation_ms", "segmentation_ms"}) {
-          for (const auto& t : from.at(k)) into[k].push_back(t);
-        }
-        if (into.contains("blob_errors") != from.contains("blob_errors")) {
+        if (results[key].blobs != blobs) {
           return tools::BadInput(kTool, part.string() + ": blobs scored in some parts only");
         }
-        if (from.contains("blob_errors")) {
-          for (const char* k : {"centroid_m", "height_m", "yaw_deg"}) {
-            for (const auto& e : from["blob_errors"].at(k)) into["blob_errors"][k].push_back(e);
-          }
-          json& b = results[key]["blobs"];
-          for (const char* k : {"objects", "whole", "missed", "split", "merged", "spurious",
-                                "scenes", "scenes_whole"}) {
-            b[k] = b.at(k).get<int>() + r.at("blobs").at(k).get<int>();
-          }
-        }
+        results[key].totals += totals;
       }
-    } catch (const json::exception& e) {
+    } catch (const std::exception& e) {
       return tools::BadInput(kTool, part.string() + ": not a stripe-eval result: " + e.what());
     }
   }
   json out_results = json::array();
   for (const auto& key : order) {
-    json r = results[key];
-    const json& s = r["sums"];
-    stereo::PairScore p;
-    p.predicted = s["predicted"].get<int>();
-    p.correct = s["correct"].get<int>();
-    p.truth_pairs = s["truth_pairs"].get<int>();
-    p.found = s["found"].get<int>();
-    r["precision"] = p.precision();
-    r["recall"] = p.recall();
-    r["f1"] = p.f1();
-    const auto& f = s["points"];
-    stereo::PointScore q{f[0].get<long>(), f[1].get<long>(), f[2].get<long>(), f[3].get<long>()};
-    r["points"] = json::object({{"precision", q.precision()}, {"recall", q.recall()}});
-    const auto& g = s["followed"];
-    stereo::PairScore u{g[0].get<int>(), g[1].get<int>(), g[2].get<int>(), g[3].get<int>()};
-    r["followed"] =
-        json::object({{"precision", u.precision()}, {"recall", u.recall()}, {"f1", u.f1()}});
-    const long n = s["points_3d"].get<long>();
-    r["rms_3d_m"] = n > 0 ? std::sqrt(s["squared_error_3d_m2"].get<double>() / double(n)) : 0.0;
-    const long n1 = s["points_1m"].get<long>();
-    r["rms_3d_1m_m"] =
-        n1 > 0 ? std::sqrt(s["squared_error_1m_m2"].get<double>() / double(n1)) : 0.0;
-    r["time_ms_median"] = stereo::Median(s["time_ms"].get<std::vector<double>>());
-    for (const char* k : {"matching", "triangulation", "segmentation"}) {
-      r["timing_ms_median"][k] =
-          stereo::Median(s[std::string(k) + "_ms"].get<std::vector<double>>());
-    }
-    if (s.contains("blob_errors")) {
-      r["blobs"]["centroid_error_m_median"] =
-          stereo::Median(s["blob_errors"]["centroid_m"].get<std::vector<double>>());
-      r["blobs"]["height_error_m_median"] =
-          stereo::Median(s["blob_errors"]["height_m"].get<std::vector<double>>());
-      r["blobs"]["yaw_error_deg_median"] =
-          stereo::Median(s["blob_errors"]["yaw_deg"].get<std::vector<double>>());
-    }
-    out_results.push_back(r);
+    const Merged& m = results[key];
+    out_results.push_back(ResultJson(m.config, m.totals, m.blobs));
   }
   merged = {{"scenes", scenes}, {"results", out_results}, {"broken", broken}};
   if (!per_scene.empty()) {

@@ -45,4 +45,20 @@ Matrix34d ComposeProjection(const Eigen::Matrix3d& K, const Eigen::Matrix3d& cam
 // The camera centre C (world frame, metres): the right null vector of P.
 Eigen::Vector3d CameraCentre(const Matrix34d& P);
 
+// True when the camera has a distortion coefficient other than zero.
+bool HasDistortion(const CameraModel& camera);
+
+// Two matrices scaled alike: each divided by the norm of its left 3x3 block's third row.
+struct ScaledPair {
+  Matrix34d left;
+  Matrix34d right;
+};
+
+// The scaled pair when its rows are epipolar lines, i.e. the scaled matrices agree in their
+// second and third rows to `tolerance` times the left one's norm; nothing otherwise (also for a
+// matrix whose third row vanishes). Then x_left - x_right = (left(0, 3) - right(0, 3)) / depth
+// plus terms of the first rows' difference.
+std::optional<ScaledPair> RowAlignedPair(const Matrix34d& P_left, const Matrix34d& P_right,
+                                         double tolerance);
+
 }  // namespace stereo
