@@ -10,11 +10,13 @@ packages=(
   build-essential cmake ninja-build ccache git pkg-config clang libclang-rt-14-dev
   # libraries
   libopencv-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
-  libpcl-dev
+  libpcl-dev libceres-dev
   # the evaluation report (notebooks-export/)
   python3-matplotlib python3-numpy
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # OpenCV's stereo chessboard images (examples/data), the calibration anchor test
+  opencv-doc
 )
 
 missing=()
