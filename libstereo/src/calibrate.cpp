@@ -1,0 +1,539 @@
+// Chessboard calibration: detection, OpenCV's closed-form seed, the joint refinement
+// (calibrate_ceres.cpp), outlier-view rejection, the figures of merit and the derived matrices.
+#include "stereo/calibrate.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numeric>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "calibrate_internal.hpp"
+
+namespace stereo {
+namespace {
+
+using internal::Intrinsics;
+using internal::IntrinsicsCount;
+using internal::kIntrinsicsSize;
+using Progress = std::function<void(const std::string&)>;
+
+std::string Fixed(double value, int digits = 3) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+Intrinsics ToIntrinsics(const cv::Mat& K, const cv::Mat& D) {
+  Intrinsics x{};
+  x[0] = K.at<double>(0, 0);
+  x[1] = K.at<double>(1, 1);
+  x[2] = K.at<double>(0, 2);
+  x[3] = K.at<double>(1, 2);
+  for (int i = 0; i < static_cast<int>(D.total()) && i < 8; ++i) x[4 + i] = D.at<double>(i);
+  return x;
+}
+
+CameraIntrinsics FromIntrinsics(const Intrinsics& x, LensModel lens) {
+  CameraIntrinsics camera;
+  camera.K << x[0], 0.0, x[2], 0.0, x[1], x[3], 0.0, 0.0, 1.0;
+  camera.dist.assign(x.begin() + 4, x.begin() + IntrinsicsCount(lens));
+  return camera;
+}
+
+cv::Mat CvK(const CameraIntrinsics& c) {
+  cv::Mat K;
+  cv::eigen2cv(c.K, K);
+  return K;
+}
+cv::Mat CvD(const CameraIntrinsics& c) { return cv::Mat(c.dist, true).reshape(1, 1); }
+
+std::array<double, 6> ToPose(const cv::Mat& rvec, const cv::Mat& tvec) {
+  return {rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2),
+          tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)};
+}
+
+Eigen::Matrix3d Rotation(const std::array<double, 6>& pose) {
+  const Eigen::Vector3d aa(pose[0], pose[1], pose[2]);
+  const double angle = aa.norm();
+  if (angle < 1e-300) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, aa / angle).toRotationMatrix();
+}
+Eigen::Vector3d Translation(const std::array<double, 6>& pose) {
+  return {pose[3], pose[4], pose[5]};
+}
+
+// The state one solve works on: OpenCV-style corners per view, the active views, the problem.
+struct Solve {
+  const std::vector<BoardView>* views = nullptr;
+  std::vector<cv::Point3f> board;
+  std::vector<int> active;          // indices into *views
+  internal::RefineProblem problem;  // parameters for every view (inactive ones kept)
+  internal::RefineResult refined;
+};
+
+std::vector<Eigen::Vector2d> ToEigen(const std::vector<cv::Point2f>& points) {
+  std::vector<Eigen::Vector2d> out;
+  for (const cv::Point2f& p : points) out.emplace_back(p.x, p.y);
+  return out;
+}
+
+// The refinement of the active views, starting from the parameters in s.problem.
+Expected<void> RefineActive(Solve& s, const CalibrationOptions& options) {
+  internal::RefineProblem sub = s.problem;
+  sub.left.clear();
+  sub.right.clear();
+  sub.camera_from_board.clear();
+  for (const int v : s.active) {
+    sub.left.push_back(s.problem.left[v]);
+    if (s.problem.stereo) sub.right.push_back(s.problem.right[v]);
+    sub.camera_from_board.push_back(s.problem.camera_from_board[v]);
+  }
+  sub.loss = options.loss;
+  sub.loss_scale_px = options.loss_scale_px;
+  sub.max_iterations = options.max_iterations;
+  auto refined = internal::Refine(sub);
+  if (!refined) return refined.error();
+  s.refined = std::move(*refined);
+  s.problem.left_intrinsics = sub.left_intrinsics;
+  s.problem.right_intrinsics = sub.right_intrinsics;
+  s.problem.right_from_left = sub.right_from_left;
+  for (std::size_t i = 0; i < s.active.size(); ++i) {
+    s.problem.camera_from_board[s.active[i]] = sub.camera_from_board[i];
+  }
+  return {};
+}
+
+// Residuals (observed - projected) of view v in one camera.
+std::vector<Eigen::Vector2d> Residuals(const Solve& s, int v, bool right) {
+  const auto& p = s.problem;
+  const Eigen::Matrix3d R = Rotation(p.camera_from_board[v]);
+  const Eigen::Vector3d t = Translation(p.camera_from_board[v]);
+  const Eigen::Matrix3d R_rl = Rotation(p.right_from_left);
+  const Eigen::Vector3d t_rl = Translation(p.right_from_left);
+  const auto& observed = right ? p.right[v] : p.left[v];
+  std::vector<Eigen::Vector2d> out;
+  for (std::size_t i = 0; i < p.board.size(); ++i) {
+    Eigen::Vector3d X = R * p.board[i] + t;
+    if (right) X = R_rl * X + t_rl;
+    Eigen::Vector2d pixel;
+    internal::ProjectThroughLens((right ? p.right_intrinsics : p.left_intrinsics).data(), X.data(),
+                                 pixel.data());
+    out.push_back(observed[i] - pixel);
+  }
+  return out;
+}
+
+double SquaredSum(const std::vector<Eigen::Vector2d>& residuals) {
+  double sum = 0.0;
+  for (const auto& r : residuals) sum += r.squaredNorm();
+  return sum;
+}
+
+std::vector<ViewFit> Fits(const Solve& s) {
+  std::vector<ViewFit> fits;
+  const auto& views = *s.views;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    ViewFit fit;
+    fit.name = views[v].name;
+    fit.rejected =
+        std::find(s.active.begin(), s.active.end(), static_cast<int>(v)) == s.active.end();
+    fit.camera_from_board_R = Rotation(s.problem.camera_from_board[v]);
+    fit.camera_from_board_t = Translation(s.problem.camera_from_board[v]);
+    fit.residual_left = Residuals(s, static_cast<int>(v), false);
+    fit.corners_left = views[v].left;
+    const double n = static_cast<double>(fit.residual_left.size());
+    const double left = SquaredSum(fit.residual_left);
+    fit.rms_left_px = std::sqrt(left / n);
+    fit.rms_px = fit.rms_left_px;
+    if (s.problem.stereo) {
+      fit.residual_right = Residuals(s, static_cast<int>(v), true);
+      fit.corners_right = views[v].right;
+      const double right = SquaredSum(fit.residual_right);
+      fit.rms_right_px = std::sqrt(right / n);
+      fit.rms_px = std::sqrt((left + right) / (2.0 * n));
+    }
+    fits.push_back(std::move(fit));
+  }
+  return fits;
+}
+
+// RMS over the active views: both cameras, or one of them (`side` 0 both, 1 left, 2 right).
+double ActiveRms(const std::vector<ViewFit>& fits, int side) {
+  double sum = 0.0, count = 0.0;
+  for (const ViewFit& f : fits) {
+    if (f.rejected) continue;
+    if (side != 2) sum += SquaredSum(f.residual_left), count += f.residual_left.size();
+    if (side != 1) sum += SquaredSum(f.residual_right), count += f.residual_right.size();
+  }
+  return count > 0 ? std::sqrt(sum / count) : 0.0;
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// OpenCV's closed-form-seeded estimates: cv::calibrateCamera per camera, then the stereo pose
+// with the intrinsics held (cv::stereoCalibrate, CALIB_FIX_INTRINSIC).
+Expected<void> Seed(Solve& s, cv::Size size, const CalibrationOptions& options) {
+  const auto& views = *s.views;
+  const int flags = options.lens == LensModel::kRational ? cv::CALIB_RATIONAL_MODEL : 0;
+  std::vector<std::vector<cv::Point3f>> object(views.size(), s.board);
+  std::vector<std::vector<cv::Point2f>> left, right;
+  for (const BoardView& v : views) {
+    left.push_back(v.left);
+    right.push_back(v.right);
+  }
+  cv::Mat K1, D1, K2, D2;
+  std::vector<cv::Mat> rvecs, tvecs, ignored_r, ignored_t;
+  try {
+    cv::calibrateCamera(object, left, size, K1, D1, rvecs, tvecs, flags);
+    if (s.problem.stereo) {
+      cv::calibrateCamera(object, right, size, K2, D2, ignored_r, ignored_t, flags);
+      cv::Mat R, T, E, F;
+      cv::stereoCalibrate(object, left, right, K1, D1, K2, D2, size, R, T, E, F,
+                          cv::CALIB_FIX_INTRINSIC | flags);
+      cv::Mat rvec;
+      cv::Rodrigues(R, rvec);
+      s.problem.right_from_left = ToPose(rvec, T);
+      s.problem.right_intrinsics = ToIntrinsics(K2, D2);
+    }
+  } catch (const cv::Exception& e) {
+    return Unexpected("OpenCV's calibration of the views failed: " + e.err);
+  }
+  s.problem.left_intrinsics = ToIntrinsics(K1, D1);
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    s.problem.camera_from_board.push_back(ToPose(rvecs[v], tvecs[v]));
+  }
+  return {};
+}
+
+// The worst-direction 1-sigma projection uncertainty at the image centre and corners: the pixel
+// is unprojected with the solution and projected again while the intrinsics vary, the
+// Jacobian (central differences) propagating their covariance.
+std::vector<double> ProjectionSigma(const Intrinsics& x, const Eigen::MatrixXd& covariance,
+                                    LensModel lens, cv::Size size) {
+  if (covariance.size() == 0) return {};
+  const int n = IntrinsicsCount(lens);
+  const CameraIntrinsics camera = FromIntrinsics(x, lens);
+  const double w = size.width - 1, h = size.height - 1;
+  const std::vector<cv::Point2d> pixels = {{w / 2, h / 2}, {0, 0}, {w, 0}, {0, h}, {w, h}};
+  std::vector<cv::Point2d> normalised;
+  cv::undistortPoints(pixels, normalised, CvK(camera), CvD(camera));
+  std::vector<double> sigma;
+  for (const cv::Point2d& m : normalised) {
+    const double point[3] = {m.x, m.y, 1.0};
+    Eigen::MatrixXd J(2, n);
+    for (int j = 0; j < n; ++j) {
+      const double step = 1e-6 * std::max(1.0, std::abs(x[j]));
+      Intrinsics plus = x, minus = x;
+      plus[j] += step;
+      minus[j] -= step;
+      Eigen::Vector2d a, b;
+      internal::ProjectThroughLens(plus.data(), point, a.data());
+      internal::ProjectThroughLens(minus.data(), point, b.data());
+      J.col(j) = (a - b) / (2 * step);
+    }
+    const Eigen::Matrix2d S = J * covariance * J.transpose();
+    sigma.push_back(std::sqrt(
+        std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff())));
+  }
+  return sigma;
+}
+
+// The stereo_calib sample's epipolar error: undistorted corners, F from the calibration, and
+// per corner pair |x_l . l_l| + |x_r . l_r| (both lines normalised), averaged over the pairs.
+double EpipolarError(const Calibration& c, const std::vector<BoardView>& views) {
+  Eigen::Matrix3d Tx;
+  Tx << 0, -c.T.z(), c.T.y(), c.T.z(), 0, -c.T.x(), -c.T.y(), c.T.x(), 0;
+  const Eigen::Matrix3d F_eigen = c.right.K.inverse().transpose() * Tx * c.R * c.left.K.inverse();
+  cv::Mat F;
+  cv::eigen2cv(F_eigen, F);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    if (c.views[v].rejected) continue;
+    std::vector<cv::Point2f> left, right;
+    cv::undistortPoints(views[v].left, left, CvK(c.left), CvD(c.left), cv::noArray(), CvK(c.left));
+    cv::undistortPoints(views[v].right, right, CvK(c.right), CvD(c.right), cv::noArray(),
+                        CvK(c.right));
+    std::vector<cv::Vec3f> lines_in_right, lines_in_left;
+    cv::computeCorrespondEpilines(left, 1, F, lines_in_right);
+    cv::computeCorrespondEpilines(right, 2, F, lines_in_left);
+    for (std::size_t i = 0; i < left.size(); ++i) {
+      const cv::Vec3f& a = lines_in_left[i];
+      const cv::Vec3f& b = lines_in_right[i];
+      sum += std::abs(left[i].x * a[0] + left[i].y * a[1] + a[2]) +
+             std::abs(right[i].x * b[0] + right[i].y * b[1] + b[2]);
+      ++count;
+    }
+  }
+  return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+void Rectify(Calibration& c) {
+  cv::Mat R, T, R1, R2, P1, P2, Q;
+  cv::eigen2cv(c.R, R);
+  cv::eigen2cv(c.T, T);
+  cv::stereoRectify(CvK(c.left), CvD(c.left), CvK(c.right), CvD(c.right), c.image_size, R, T, R1,
+                    R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0);
+  cv::cv2eigen(R1, c.R1);
+  cv::cv2eigen(R2, c.R2);
+  cv::cv2eigen(P1, c.P1);
+  cv::cv2eigen(P2, c.P2);
+  cv::cv2eigen(Q, c.Q);
+}
+
+// The world frame named by options.world: its camera_from_world pose for the left camera.
+Expected<void> PlaceInWorld(Calibration& c, const std::string& world) {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  if (world == "camera") {
+    c.world_frame = "camera";
+  } else {
+    const auto named = std::find_if(c.views.begin(), c.views.end(), [&](const ViewFit& v) {
+      return !v.rejected && (world.empty() || v.name == world);
+    });
+    if (named == c.views.end()) {
+      const bool exists = std::any_of(c.views.begin(), c.views.end(),
+                                      [&](const ViewFit& v) { return v.name == world; });
+      return Unexpected("world frame '" + world + "': " +
+                        (exists ? "that view was rejected as an outlier"
+                                : "no view of that name (give 'camera' or a view's file name)"));
+    }
+    c.world_frame = "board:" + named->name;
+    R = named->camera_from_board_R;
+    t = named->camera_from_board_t;
+  }
+  auto camera = [&](const CameraIntrinsics& intrinsics, const Eigen::Matrix3d& camera_R,
+                    const Eigen::Vector3d& camera_t) {
+    CameraModel model;
+    model.K = intrinsics.K;
+    model.R = camera_R;
+    model.t = camera_t;
+    model.P = ComposeProjection(intrinsics.K, camera_R, camera_t);
+    if (c.lens == LensModel::kFiveParameter) {
+      Distortion d{};
+      std::copy(intrinsics.dist.begin(), intrinsics.dist.end(), d.begin());
+      model.dist = d;
+    }
+    return model;
+  };
+  c.left_camera = camera(c.left, R, t);
+  if (c.stereo) c.right_camera = camera(c.right, c.R * R, c.R * t + c.T);
+  return {};
+}
+
+Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size size,
+                                const Chessboard& board, const CalibrationOptions& options,
+                                bool stereo, const Progress& progress) {
+  if (auto valid = options.Validate(); !valid) return valid.error();
+  if (size.width <= 0 || size.height <= 0) return Unexpected("the image size is not positive");
+  const auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  const std::size_t corners = static_cast<std::size_t>(board.columns) * board.rows;
+  for (const BoardView& v : views) {
+    if (v.left.size() != corners || (stereo && v.right.size() != corners)) {
+      return Unexpected(v.name + ": " + std::to_string(v.left.size()) + " corners, but the " +
+                        std::to_string(board.columns) + "x" + std::to_string(board.rows) +
+                        " board has " + std::to_string(corners));
+    }
+  }
+  if (static_cast<int>(views.size()) < options.min_views) {
+    return Unexpected("only " + std::to_string(views.size()) + " views with the board found; " +
+                      std::to_string(options.min_views) + " are needed");
+  }
+
+  Solve s;
+  s.views = &views;
+  s.board = ChessboardPoints(board);
+  s.problem.lens = options.lens;
+  s.problem.stereo = stereo;
+  for (const cv::Point3f& X : s.board) s.problem.board.emplace_back(X.x, X.y, X.z);
+  for (const BoardView& v : views) {
+    s.problem.left.push_back(ToEigen(v.left));
+    if (stereo) s.problem.right.push_back(ToEigen(v.right));
+  }
+  s.active.resize(views.size());
+  std::iota(s.active.begin(), s.active.end(), 0);
+
+  say("seeding from OpenCV's estimates (" + std::to_string(views.size()) + " views)");
+  if (auto seeded = Seed(s, size, options); !seeded) return seeded.error();
+  Calibration c;
+  double rms_all = 0.0;
+  for (int round = 0;; ++round) {
+    if (options.refine) {
+      say("refining " + std::to_string(s.active.size()) + " views jointly (Ceres)");
+      if (auto refined = RefineActive(s, options); !refined) return refined.error();
+    }
+    c.views = Fits(s);
+    if (round == 0) rms_all = ActiveRms(c.views, 0);
+    if (options.reject_factor <= 0.0) break;
+    std::vector<double> rms;
+    for (const ViewFit& f : c.views) {
+      if (!f.rejected) rms.push_back(f.rms_px);
+    }
+    const double limit = options.reject_factor * Median(rms);
+    std::vector<int> kept;
+    for (const int v : s.active) {
+      if (c.views[v].rms_px <= limit) {
+        kept.push_back(v);
+      } else {
+        say("rejected " + c.views[v].name + ": RMS " + Fixed(c.views[v].rms_px) + " px > " +
+            Fixed(limit) + " px (" + Fixed(options.reject_factor, 1) + " x the median)");
+      }
+    }
+    if (kept.size() == s.active.size()) break;
+    if (static_cast<int>(kept.size()) < options.min_views) {
+      return Unexpected("rejecting the outlier views leaves " + std::to_string(kept.size()) +
+                        " views; " + std::to_string(options.min_views) + " are needed");
+    }
+    s.active = kept;
+    if (!options.refine) {
+      // Without the refinement the rejected views cannot change the solution: one round.
+      c.views = Fits(s);
+      break;
+    }
+  }
+
+  c.stereo = stereo;
+  c.image_size = size;
+  c.board = board;
+  c.lens = options.lens;
+  c.iterations = s.refined.iterations;
+  c.left = FromIntrinsics(s.problem.left_intrinsics, options.lens);
+  c.left.sigma = s.refined.left_sigma;
+  c.left.rms_px = ActiveRms(c.views, 1);
+  c.left.projection_sigma_px =
+      ProjectionSigma(s.problem.left_intrinsics, s.refined.left_covariance, options.lens, size);
+  c.rms_px = ActiveRms(c.views, 0);
+  c.rms_all_views_px = rms_all;
+  for (const ViewFit& f : c.views) {
+    if (f.rejected) c.rejected.push_back(f.name);
+  }
+  if (stereo) {
+    c.right = FromIntrinsics(s.problem.right_intrinsics, options.lens);
+    c.right.sigma = s.refined.right_sigma;
+    c.right.rms_px = ActiveRms(c.views, 2);
+    c.right.projection_sigma_px =
+        ProjectionSigma(s.problem.right_intrinsics, s.refined.right_covariance, options.lens, size);
+    c.R = Rotation(s.problem.right_from_left);
+    c.T = Translation(s.problem.right_from_left);
+    c.baseline_m = c.T.norm();
+    const Eigen::Vector3d u = c.T / c.baseline_m;
+    c.baseline_sigma_m = std::sqrt(std::max(0.0, u.dot(s.refined.translation_covariance * u)));
+    c.epipolar_error_px = EpipolarError(c, views);
+    Rectify(c);
+  }
+  if (!std::isfinite(c.rms_px) || !c.left.K.allFinite() || !c.T.allFinite()) {
+    return Unexpected("the calibration did not converge to finite values");
+  }
+  if (auto placed = PlaceInWorld(c, options.world); !placed) return placed.error();
+  return c;
+}
+
+}  // namespace
+
+Expected<Chessboard> ParseChessboard(std::string_view size_wxh, double square_m) {
+  const std::string text(size_wxh);
+  const std::size_t x = text.find_first_of("xX");
+  Chessboard board;
+  board.square_m = square_m;
+  const auto number = [](std::string_view part, int& value) {
+    const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), value);
+    return error == std::errc() && end == part.data() + part.size() && !part.empty();
+  };
+  if (x == std::string::npos || !number(size_wxh.substr(0, x), board.columns) ||
+      !number(size_wxh.substr(x + 1), board.rows)) {
+    return Unexpected("board size '" + text + "' must be WxH, inner corners (e.g. 9x6)");
+  }
+  if (board.columns < 2 || board.rows < 2 || board.columns > 1000 || board.rows > 1000) {
+    return Unexpected("board size '" + text + "': each side needs 2 to 1000 inner corners");
+  }
+  if (!std::isfinite(square_m) || square_m <= 0.0) {
+    return Unexpected("square size " + std::to_string(square_m) +
+                      " must be a positive length in metres");
+  }
+  return board;
+}
+
+std::vector<cv::Point3f> ChessboardPoints(const Chessboard& board) {
+  std::vector<cv::Point3f> points;
+  for (int row = 0; row < board.rows; ++row) {
+    for (int column = 0; column < board.columns; ++column) {
+      points.emplace_back(static_cast<float>(column * board.square_m),
+                          static_cast<float>(row * board.square_m), 0.0f);
+    }
+  }
+  return points;
+}
+
+Expected<std::vector<cv::Point2f>> DetectChessboard(const cv::Mat& image, const Chessboard& board) {
+  if (image.empty()) return Unexpected("the image is empty");
+  cv::Mat grey;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  } else if (image.channels() == 1) {
+    grey = image;
+  } else {
+    return Unexpected("the image has " + std::to_string(image.channels()) +
+                      " channels: expected grey or colour");
+  }
+  if (grey.depth() != CV_8U) grey.convertTo(grey, CV_8U);
+  const cv::Size pattern(board.columns, board.rows);
+  std::vector<cv::Point2f> corners;
+  const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
+  if (!cv::findChessboardCorners(grey, pattern, corners, flags)) {
+    return Unexpected("board " + std::to_string(board.columns) + "x" + std::to_string(board.rows) +
+                      " not found");
+  }
+  // The window OpenCV's stereo_calib sample uses (11 px half-size): below the squares' side in
+  // its images and large enough to average the noise of the edges.
+  cv::cornerSubPix(grey, corners, cv::Size(11, 11), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 50, 1e-3));
+  return corners;
+}
+
+void MatchCornerOrder(BoardView& view) {
+  if (view.left.size() < 2 || view.right.size() != view.left.size()) return;
+  const cv::Point2f left = view.left.back() - view.left.front();
+  const cv::Point2f right = view.right.back() - view.right.front();
+  if (left.dot(right) < 0.0f) std::reverse(view.right.begin(), view.right.end());
+}
+
+Expected<void> CalibrationOptions::Validate() const {
+  if (!std::isfinite(reject_factor) || reject_factor < 0.0 ||
+      (reject_factor > 0.0 && reject_factor <= 1.0)) {
+    return Unexpected("reject factor " + std::to_string(reject_factor) +
+                      " must be 0 (off) or above 1 (times the median view RMS)");
+  }
+  if (!std::isfinite(loss_scale_px) || loss_scale_px <= 0.0) {
+    return Unexpected("loss scale " + std::to_string(loss_scale_px) +
+                      " must be a positive number of pixels");
+  }
+  if (min_views < 3) return Unexpected("min_views must be at least 3");
+  if (max_iterations < 1) return Unexpected("max_iterations must be at least 1");
+  return {};
+}
+
+Expected<Calibration> CalibrateCamera(const std::vector<BoardView>& views, cv::Size image_size,
+                                      const Chessboard& board, const CalibrationOptions& options,
+                                      const Progress& progress) {
+  return Calibrate(views, image_size, board, options, false, progress);
+}
+
+Expected<Calibration> CalibrateStereo(const std::vector<BoardView>& views, cv::Size image_size,
+                                      const Chessboard& board, const CalibrationOptions& options,
+                                      const Progress& progress) {
+  return Calibrate(views, image_size, board, options, true, progress);
+}
+
+}  // namespace stereo
