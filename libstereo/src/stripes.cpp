@@ -7,6 +7,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -45,29 +47,50 @@ void DifferenceRow(const std::uint8_t* stripes, const std::uint8_t* ambient, int
 // Robust noise sigma of d from every 8th row, measured on the signed difference stripes -
 // ambient (the clipped d would hide half the noise): for Gaussian noise the absolute difference
 // of two neighbours has median 0.954 sigma sqrt(2); the sparse stripes barely move the median.
+// The differences of a row are computed into a buffer first (the compiler vectorises that loop),
+// then counted into four interleaved histograms, so that runs of equal values do not stall on
+// one counter.
 double NoiseSigma(const cv::Mat1b& stripes, const cv::Mat1b& ambient) {
-  std::array<std::int64_t, 511> histogram{};
+  std::array<std::array<std::int32_t, 512>, 4> histogram{};
+  const int width = stripes.cols;
+  std::vector<std::int16_t> signed_row(width), step(width);
   std::int64_t count = 0;
   for (int y = 0; y < stripes.rows; y += 8) {
     const std::uint8_t* s = stripes[y];
-    const std::uint8_t* a = ambient.empty() ? nullptr : ambient[y];
-    for (int x = 0; x + 1 < stripes.cols; ++x) {
-      const int d0 = s[x] - (a ? a[x] : 0), d1 = s[x + 1] - (a ? a[x + 1] : 0);
-      ++histogram[std::abs(d1 - d0)];
-      ++count;
+    if (ambient.empty()) {
+      for (int x = 0; x < width; ++x) signed_row[x] = s[x];
+    } else {
+      const std::uint8_t* a = ambient[y];
+      for (int x = 0; x < width; ++x) signed_row[x] = static_cast<std::int16_t>(s[x] - a[x]);
     }
+    const std::int16_t* d = signed_row.data();
+    std::int16_t* v = step.data();
+    for (int x = 0; x + 1 < width; ++x) {
+      const int diff = d[x + 1] - d[x];
+      v[x] = static_cast<std::int16_t>(diff < 0 ? -diff : diff);
+    }
+    int x = 0;
+    for (; x + 4 < width; x += 4) {
+      ++histogram[0][v[x]];
+      ++histogram[1][v[x + 1]];
+      ++histogram[2][v[x + 2]];
+      ++histogram[3][v[x + 3]];
+    }
+    for (; x + 1 < width; ++x) ++histogram[0][v[x]];
+    count += width - 1;
   }
   std::int64_t seen = 0;
   for (int v = 0; v < 511; ++v) {
-    seen += histogram[v];
+    seen += histogram[0][v] + histogram[1][v] + histogram[2][v] + histogram[3][v];
     if (2 * seen >= count) return (v + 0.5) / (0.954 * std::sqrt(2.0));
   }
   return 0.0;
 }
 
-// The sub-pixel centre of the peak at x0 (see the header for the model); `end` is set to the last
-// pixel of the peak's plateau or saturated run.
-float PeakCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end) {
+// The sub-pixel centre of a peak at x0 that is a plateau (d[x0 + 1] == d[x0]) or saturated (see
+// the header for the model); `end` is set to the last pixel of the plateau or saturated run. The
+// common peak, one pixel above both neighbours, is handled inline in FindPeaks.
+float PlateauCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end) {
   const auto& ln = LogTable();
   end = x0;
   if (raw[x0] == 255) {  // saturated: the middle of the run of 255 in the stripe image
@@ -87,31 +110,44 @@ struct Peak {
   float height;
 };
 
-// Finds the row's prominent local maxima and their sub-pixel centres. A pixel is a candidate
-// when it reaches the threshold, rises above its left neighbour and not below its right one (a
-// plateau counts once, at its left end), and stands the threshold above the lower of x -+ radius:
-// sixteen pixels at a time, the candidates read off a bit mask.
-void FindPeaks(const std::uint8_t* d, const std::uint8_t* raw, int width, int radius,
-               std::uint8_t threshold, std::vector<Peak>& peaks) {
-  peaks.clear();
+// Finds the row's prominent local maxima and their sub-pixel centres into `peaks` (room for
+// width / 2 + 1), returns how many. A pixel is a candidate when it rises above its left neighbour
+// and not below its right one (a plateau counts once, at its left end), and stands the threshold
+// above the lower of x -+ radius (which implies that it reaches the threshold itself). Sixteen
+// pixels at a time with saturating 8-bit arithmetic; the candidates are read off bit masks.
+int FindPeaks(const std::uint8_t* d, const std::uint8_t* raw, int width, int radius,
+              std::uint8_t threshold, Peak* peaks) {
+  const auto& ln = LogTable();
   const int lo = std::max(1, radius), hi = width - std::max(1, radius);
+  int count = 0;
   int last_end = -1;
   auto take = [&](int x) {
     if (x <= last_end) return;  // inside the previous peak's plateau or saturated run
+    const int c = d[x];
     int end = x;
-    const float centre = PeakCentre(d, raw, width, x, end);
+    float centre;
+    if (raw[x] == 255 || d[x + 1] == c) [[unlikely]] {
+      centre = PlateauCentre(d, raw, width, x, end);
+    } else {
+      // d[x - 1] < c > d[x + 1], so the log-parabola's curvature is negative.
+      const float a = ln[d[x - 1]], b = ln[c], e = ln[d[x + 1]];
+      centre = static_cast<float>(x) + std::clamp(0.5f * (a - e) / (a - 2.0f * b + e), -0.5f, 0.5f);
+    }
     last_end = end;
-    peaks.push_back({centre, static_cast<float>(d[x])});
+    peaks[count++] = {centre, static_cast<float>(c)};
   };
   int x = lo;
 #if CV_SIMD128
-  const cv::v_uint8x16 t = cv::v_setall_u8(threshold);
+  const cv::v_uint8x16 t = cv::v_setall_u8(threshold), zero = cv::v_setzero_u8();
   for (; x + 16 <= hi; x += 16) {
     const cv::v_uint8x16 c = cv::v_load(d + x);
     const cv::v_uint8x16 base = cv::v_min(cv::v_load(d + x - radius), cv::v_load(d + x + radius));
-    const cv::v_uint8x16 mask =
-        (c >= t) & ((c - base) >= t) & (c > cv::v_load(d + x - 1)) & (c >= cv::v_load(d + x + 1));
-    for (unsigned bits = static_cast<unsigned>(cv::v_signmask(mask)); bits != 0; bits &= bits - 1) {
+    // Zero where c - base >= threshold and c >= d[x + 1] (u8 subtraction saturates at 0).
+    const cv::v_uint8x16 short_of = (t - (c - base)) | (cv::v_load(d + x + 1) - c);
+    const unsigned ok = static_cast<unsigned>(cv::v_signmask(short_of == zero));
+    const unsigned flat_left =
+        static_cast<unsigned>(cv::v_signmask((c - cv::v_load(d + x - 1)) == zero));
+    for (unsigned bits = ok & ~flat_left; bits != 0; bits &= bits - 1) {
       take(x + std::countr_zero(bits));
     }
   }
@@ -121,6 +157,7 @@ void FindPeaks(const std::uint8_t* d, const std::uint8_t* raw, int width, int ra
     const int base = std::min(d[x - radius], d[x + radius]);
     if (c >= threshold && c - base >= threshold && c > d[x - 1] && c >= d[x + 1]) take(x);
   }
+  return count;
 }
 
 // Rows of segments under construction live in one arena, each row linking back to the one
@@ -138,6 +175,29 @@ struct Active {
   int last_y;
   int length;
   float max_peak;
+};
+
+// A growable buffer of trivially copyable elements that is never zero-filled: the extractor
+// writes every element before it reads it.
+template <typename T>
+class Buffer {
+ public:
+  explicit Buffer(std::size_t capacity) : data_(new T[capacity]), capacity_(capacity) {}
+  T* data() { return data_.get(); }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  // Makes room for `needed` elements, keeping the first `used`.
+  void Reserve(std::size_t needed, std::size_t used) {
+    if (needed <= capacity_) return;
+    const std::size_t capacity = std::max(needed, 2 * capacity_);
+    std::unique_ptr<T[]> grown(new T[capacity]);
+    std::copy(data_.get(), data_.get() + used, grown.get());
+    data_ = std::move(grown);
+    capacity_ = capacity;
+  }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  std::size_t capacity_;
 };
 
 }  // namespace
@@ -191,11 +251,20 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   const auto threshold = static_cast<std::uint8_t>(std::ceil(result.threshold_dn));
 
   std::vector<std::uint8_t> d(width);
-  std::vector<Peak> peaks;
-  peaks.reserve(width / 2);
-  std::vector<RowRecord> records;
-  records.reserve(static_cast<std::size_t>(width) * height / 16);
-  std::vector<Active> active, next;
+  // Room for a row's peaks and one sentinel.
+  std::vector<Peak> peaks(width / 2 + 2);
+  // Every record is a peak or a filled gap row: at most (max_gap_rows + 1) per peak.
+  const std::size_t records_per_peak = static_cast<std::size_t>(options.max_gap_rows) + 1;
+  Buffer<RowRecord> records(static_cast<std::size_t>(width) * height / 16 + 1);
+  std::size_t record_count = 0;
+  // Active segments: those of the previous rows (at most all of max_gap_rows + 1 rows' peaks),
+  // with their last x also in an array of its own that ends in two +infinity sentinels, so that
+  // the walk below needs no bounds checks.
+  constexpr float kFar = std::numeric_limits<float>::infinity();
+  Buffer<Active> active(peaks.size()), next(peaks.size());
+  Buffer<float> active_x(peaks.size() + 2), next_x(peaks.size() + 2);
+  active_x.data()[0] = active_x.data()[1] = kFar;
+  std::size_t active_count = 0;
   std::vector<StripeSegment> done;
   std::vector<float> smoothed;
   std::vector<double> prefix;
@@ -237,60 +306,75 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     done.push_back(std::move(segment));
   };
 
+  const auto step = static_cast<float>(options.max_step_px);
   for (int y = 0; y < height; ++y) {
     DifferenceRow(stripes[y], ambient.empty() ? nullptr : ambient[y], width, d.data());
-    FindPeaks(d.data(), stripes[y], width, options.prominence_radius, threshold, peaks);
-    result.peaks += static_cast<int>(peaks.size());
+    const int peak_count =
+        FindPeaks(d.data(), stripes[y], width, options.prominence_radius, threshold, peaks.data());
+    result.peaks += peak_count;
 
     // One walk over the row's peaks and the active segments, both sorted by x: a peak continues
     // the segment within max_step_px unless the next peak is nearer to that segment, or the
     // next segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then
     // end. `next` comes out sorted by x, as both walks are.
-    next.clear();
-    const auto step = static_cast<float>(options.max_step_px);
-    std::size_t j = 0;
-    auto pass_over = [&](const Active& act) {
-      if (y - act.last_y <= options.max_gap_rows) {
-        next.push_back(act);
+    const std::size_t n = static_cast<std::size_t>(peak_count);
+    peaks[n] = {kFar, 0.0f};
+    records.Reserve(record_count + records_per_peak * n, record_count);
+    next.Reserve(active_count + n, 0);
+    next_x.Reserve(active_count + n + 2, 0);
+    RowRecord* rec = records.data();
+    const Active* act = active.data();
+    const float* ax = active_x.data();
+    Active* out = next.data();
+    float* ox = next_x.data();
+    std::size_t out_count = 0, j = 0;
+    auto pass_over = [&](std::size_t k) {
+      if (y - act[k].last_y <= options.max_gap_rows) {
+        ox[out_count] = ax[k];
+        out[out_count++] = act[k];
       } else {
-        finish(act);
+        finish(act[k]);
       }
     };
-    for (std::size_t p = 0; p < peaks.size(); ++p) {
-      const Peak& peak = peaks[p];
-      while (j < active.size() && active[j].last_x < peak.x - step) pass_over(active[j++]);
-      // The nearer of the next two segments, if within reach.
-      while (j + 1 < active.size() &&
-             std::abs(active[j + 1].last_x - peak.x) < std::abs(active[j].last_x - peak.x)) {
-        pass_over(active[j++]);
+    const Peak* row = peaks.data();
+    for (std::size_t p = 0; p < n; ++p) {
+      const float px = row[p].x, height_dn = row[p].height;
+      while (ax[j] < px - step) pass_over(j++);
+      // The nearer of the next two segments (a sentinel is never nearer).
+      float distance = std::abs(ax[j] - px);
+      for (float d_next; (d_next = std::abs(ax[j + 1] - px)) < distance; distance = d_next) {
+        pass_over(j++);
       }
-      const bool reach = j < active.size() && std::abs(active[j].last_x - peak.x) <= step;
-      const bool next_peak_nearer =
-          reach && p + 1 < peaks.size() &&
-          std::abs(peaks[p + 1].x - active[j].last_x) < std::abs(peak.x - active[j].last_x);
-      if (reach && !next_peak_nearer) {
+      // Segment j is within reach, and the next peak is not nearer to it.
+      if (distance <= step && !(std::abs(row[p + 1].x - ax[j]) < distance)) {
         // Continue segment j, filling a gap by linear interpolation.
-        Active act = active[j++];
-        for (int gap_y = act.last_y + 1; gap_y < y; ++gap_y) {
-          const float t =
-              static_cast<float>(gap_y - act.last_y) / static_cast<float>(y - act.last_y);
-          records.push_back({act.last_x + t * (peak.x - act.last_x), 0.0f, act.last_record});
-          act.last_record = static_cast<int>(records.size()) - 1;
-          ++act.length;
+        Active a = act[j++];
+        if (a.last_y + 1 < y) [[unlikely]] {
+          for (int gap_y = a.last_y + 1; gap_y < y; ++gap_y) {
+            const float t = static_cast<float>(gap_y - a.last_y) / static_cast<float>(y - a.last_y);
+            rec[record_count] = {a.last_x + t * (px - a.last_x), 0.0f, a.last_record};
+            a.last_record = static_cast<int>(record_count++);
+            ++a.length;
+          }
         }
-        records.push_back({peak.x, peak.height, act.last_record});
-        next.push_back({static_cast<int>(records.size()) - 1, peak.x, y, act.length + 1,
-                        std::max(act.max_peak, peak.height)});
+        rec[record_count] = {px, height_dn, a.last_record};
+        ox[out_count] = px;
+        out[out_count++] = {static_cast<int>(record_count++), px, y, a.length + 1,
+                            std::max(a.max_peak, height_dn)};
       } else {
         // A new segment (also a peak whose segment goes to a nearer peak).
-        records.push_back({peak.x, peak.height, -1});
-        next.push_back({static_cast<int>(records.size()) - 1, peak.x, y, 1, peak.height});
+        rec[record_count] = {px, height_dn, -1};
+        ox[out_count] = px;
+        out[out_count++] = {static_cast<int>(record_count++), px, y, 1, height_dn};
       }
     }
-    while (j < active.size()) pass_over(active[j++]);
-    active.swap(next);
+    while (j < active_count) pass_over(j++);
+    ox[out_count] = ox[out_count + 1] = kFar;
+    std::swap(active, next);
+    std::swap(active_x, next_x);
+    active_count = out_count;
   }
-  for (const Active& act : active) finish(act);
+  for (std::size_t j = 0; j < active_count; ++j) finish(active[j]);
 
   std::sort(done.begin(), done.end(), [](const StripeSegment& l, const StripeSegment& r) {
     return l.y_first != r.y_first ? l.y_first < r.y_first : l.x.front() < r.x.front();
