@@ -51,3 +51,16 @@ hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::sy
 hmi_add_test(test_perception_input SOURCES test_perception_input.cpp
   LIBS stereo::stereo synth::synth opencv_imgproc)
 hmi_add_test(test_segmentation SOURCES test_segmentation.cpp LIBS stereo::stereo)
+
+# Calibration (stereo::calib) and stereo-calib; OpenCV's sample images come from opencv-doc.
+set(HMI_OPENCV_SAMPLE_DIR /usr/share/doc/opencv-doc/examples/data)
+hmi_add_test(test_calibrate SOURCES test_calibrate.cpp
+  LIBS stereo::calib stereo::stereo opencv_calib3d opencv_imgcodecs ZLIB::ZLIB)
+hmi_add_test(test_calibrate_tool SOURCES test_calibrate_tool.cpp
+  LIBS stereo::calib stereo::stereo opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json
+       ZLIB::ZLIB)
+foreach(suite test_calibrate test_calibrate_tool)
+  target_compile_definitions(${suite} PRIVATE OPENCV_SAMPLE_DIR="${HMI_OPENCV_SAMPLE_DIR}")
+endforeach()
+target_compile_definitions(test_calibrate_tool PRIVATE STEREO_CALIB="$<TARGET_FILE:stereo-calib>")
+add_dependencies(test_calibrate_tool stereo-calib)

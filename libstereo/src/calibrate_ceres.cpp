@@ -145,8 +145,15 @@ Expected<RefineResult> Refine(RefineProblem& p) {
     blocks.emplace_back(p.right_intrinsics.data(), p.right_intrinsics.data());
     blocks.emplace_back(p.right_from_left.data(), p.right_from_left.data());
   }
-  if (!covariance.Compute(blocks, &problem)) {
-    result.covariance_problem = "the covariance of the solution could not be computed";
+  // Ceres reports a rank-deficient covariance through glog on stderr; here it is returned as
+  // covariance_problem instead, so that a tool's stderr carries only its own messages.
+  const int log_level = FLAGS_minloglevel;
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  const bool computed = covariance.Compute(blocks, &problem);
+  FLAGS_minloglevel = log_level;
+  if (!computed) {
+    result.covariance_problem =
+        "the covariance is rank-deficient: some parameters are not determined by the views";
     return result;
   }
   const int n = IntrinsicsCount(p.lens);

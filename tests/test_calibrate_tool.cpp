@@ -1,0 +1,229 @@
+// stereo-calib end to end, as a user runs it: the outputs on OpenCV's sample, and bad input
+// (no images, unreadable or mixed-size images, no board, too few views, bad arguments): exit
+// code 2, one line on stderr naming the file or value, and no output file left behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/persistence.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "calibrate_fixtures.hpp"
+#include "stereo/file_io.hpp"
+#include "temp_folder.hpp"
+
+namespace fs = std::filesystem;
+using stereo::testing::Contains;
+using stereo::testing::OpenCvSampleFolder;
+using stereo::testing::TempFolder;
+
+namespace {
+
+struct ToolRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+ToolRun Calib(const std::string& args, const fs::path& scratch) {
+  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string command = std::string("'") + STEREO_CALIB + "' " + args + " >'" + out.string() +
+                              "' 2>'" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  ToolRun run;
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = stereo::ReadTextFile(out).has_value() ? *stereo::ReadTextFile(out) : "";
+  run.err = stereo::ReadTextFile(err).has_value() ? *stereo::ReadTextFile(err) : "";
+  fs::remove(out);
+  fs::remove(err);
+  return run;
+}
+
+int Lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// --left/--right globs over the sample folder.
+std::string SampleGlobs(const fs::path& folder) {
+  return "--left '" + (folder / "left[0-9]*.jpg").string() + "' --right '" +
+         (folder / "right[0-9]*.jpg").string() + "' --board 9x6 --square 0.025";
+}
+
+TEST(StereoCalibTool, CalibratesOpenCvsSampleIntoEveryFormat) {
+  // Exit 0; the JSON has every DATASET.md key; the YAML opens in cv::FileStorage; the cameras
+  // block and the plot are written; with --reject 3 view 02 is named as rejected.
+  const fs::path sample = OpenCvSampleFolder();
+  ASSERT_FALSE(sample.empty());
+  TempFolder tmp;
+  const ToolRun run =
+      Calib(SampleGlobs(sample) + " --reject 3 --json '" + (tmp / "c.json").string() +
+                "' --yaml '" + (tmp / "c.yml").string() + "' --plot '" + (tmp / "p.png").string() +
+                "' --scene-cameras '" + (tmp / "cams.yaml").string() + "'",
+            tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto json = nlohmann::json::parse(*stereo::ReadTextFile(tmp / "c.json"));
+  for (const char* key : {"rms", "epipolar_error", "left", "right", "R", "T", "P_left", "P_right",
+                          "views_used", "views_rejected"}) {
+    EXPECT_TRUE(json.contains(key)) << key;
+  }
+  for (const char* side : {"left", "right"}) {
+    EXPECT_EQ(json[side]["K"].size(), 9u);
+    EXPECT_EQ(json[side]["dist"].size(), 5u);
+    EXPECT_GT(json[side]["rms"].get<double>(), 0.0);
+    EXPECT_TRUE(json[side].contains("sigma"));
+  }
+  EXPECT_EQ(json["R"].size(), 9u);
+  EXPECT_EQ(json["T"].size(), 3u);
+  EXPECT_EQ(json["P_left"].size(), 12u);
+  EXPECT_EQ(json["views_used"].get<int>(), 12);
+  EXPECT_EQ(json["views_rejected"], nlohmann::json::array({"left02.jpg"}));
+  cv::FileStorage fs((tmp / "c.yml").string(), cv::FileStorage::READ);
+  ASSERT_TRUE(fs.isOpened());
+  cv::Mat K1;
+  fs["K1"] >> K1;
+  EXPECT_NEAR(K1.at<double>(0, 0), json["left"]["K"][0].get<double>(), 1e-6);
+  EXPECT_TRUE(Contains(*stereo::ReadTextFile(tmp / "cams.yaml"), "cameras:\n  left:  { P: ["));
+  const cv::Mat plot = cv::imread((tmp / "p.png").string());
+  EXPECT_EQ(plot.cols, 1280);
+  EXPECT_TRUE(Contains(run.out, "rejected: left02.jpg"));
+}
+
+TEST(StereoCalibTool, OneCameraMode) {
+  // --images: one camera's intrinsics under "camera" and its 3x4 matrix under "P".
+  const fs::path sample = OpenCvSampleFolder();
+  ASSERT_FALSE(sample.empty());
+  TempFolder tmp;
+  const ToolRun run =
+      Calib("--images '" + (sample / "left[0-9]*.jpg").string() +
+                "' --board 9x6 --square 0.025 --quiet --json '" + (tmp / "c.json").string() + "'",
+            tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto json = nlohmann::json::parse(*stereo::ReadTextFile(tmp / "c.json"));
+  EXPECT_EQ(json["camera"]["K"].size(), 9u);
+  EXPECT_EQ(json["P"].size(), 12u);
+  EXPECT_EQ(json["views_used"].get<int>(), 13);
+}
+
+// A folder of test images: copies of sample pairs and images without a board.
+struct BadImages {
+  TempFolder tmp;
+  fs::path sample = OpenCvSampleFolder();
+
+  void CopyPair(const std::string& number, const std::string& as) {
+    fs::copy_file(sample / ("left" + number + ".jpg"), tmp / ("left" + as + ".jpg"));
+    fs::copy_file(sample / ("right" + number + ".jpg"), tmp / ("right" + as + ".jpg"));
+  }
+  void Blank(const std::string& name, cv::Size size = {640, 480}) {
+    cv::imwrite((tmp / name).string(), cv::Mat(size, CV_8UC1, cv::Scalar(128)));
+  }
+  std::string Globs() const {
+    return "--left '" + (tmp / "left*.jpg").string() + "' --right '" +
+           (tmp / "right*.jpg").string() + "' --board 9x6 --square 0.025";
+  }
+  fs::path Out() const { return tmp / "out.json"; }
+  ToolRun Run(const std::string& args) {
+    return Calib(args + " --json '" + Out().string() + "'", tmp.path());
+  }
+};
+
+void ExpectBadInput(const ToolRun& run, const std::string& named, const fs::path& out,
+                    const std::string& what) {
+  EXPECT_EQ(run.code, 2) << what << ": " << run.err;
+  EXPECT_EQ(Lines(run.err), 1) << what << ": " << run.err;
+  EXPECT_TRUE(Contains(run.err, named)) << what;
+  EXPECT_FALSE(fs::exists(out)) << what;
+}
+
+TEST(StereoCalibTool, BadImagesExitTwoWithOneLineAndNoOutput) {
+  // No match, an unreadable image, mixed sizes, unequal counts, no board anywhere, fewer than
+  // three good views: each one line naming the glob or file, exit 2, no JSON.
+  {
+    BadImages b;
+    ASSERT_FALSE(b.sample.empty());
+    ExpectBadInput(b.Run(b.Globs()), "no files match", b.Out(), "empty glob");
+  }
+  {
+    BadImages b;
+    b.CopyPair("01", "01");
+    b.CopyPair("03", "02");
+    b.CopyPair("04", "03");
+    std::ofstream(b.tmp / "left04.jpg") << "not a JPEG";
+    b.Blank("right04.jpg");
+    ExpectBadInput(b.Run(b.Globs()), "left04.jpg: cannot be read", b.Out(), "unreadable");
+  }
+  {
+    BadImages b;
+    b.CopyPair("01", "01");
+    b.CopyPair("03", "02");
+    b.Blank("left03.jpg", {320, 240});
+    b.Blank("right03.jpg", {320, 240});
+    ExpectBadInput(b.Run(b.Globs()), "left03.jpg: 320x240 pixels", b.Out(), "mixed sizes");
+  }
+  {
+    BadImages b;
+    b.CopyPair("01", "01");
+    b.CopyPair("03", "02");
+    b.Blank("left03.jpg");
+    ExpectBadInput(b.Run(b.Globs()), "--right matches 2", b.Out(), "unequal counts");
+  }
+  {
+    BadImages b;
+    for (const char* n : {"1", "2", "3", "4"}) {
+      b.Blank(std::string("left") + n + ".jpg");
+      b.Blank(std::string("right") + n + ".jpg");
+    }
+    ExpectBadInput(b.Run(b.Globs()), "found in 0 of 4 views", b.Out(), "board never found");
+  }
+  {
+    BadImages b;
+    b.CopyPair("01", "01");
+    b.CopyPair("03", "02");
+    b.Blank("left03.jpg");
+    b.Blank("right03.jpg");
+    b.Blank("left04.jpg");
+    b.CopyPair("05", "05");
+    fs::remove(b.tmp / "left05.jpg");
+    fs::rename(b.tmp / "right05.jpg", b.tmp / "right04.jpg");
+    const ToolRun run = b.Run(b.Globs());
+    ExpectBadInput(run, "found in 2 of 4 views; 3 are needed", b.Out(), "two good views");
+    EXPECT_TRUE(Contains(run.out, "skipped left03.jpg"));
+  }
+}
+
+TEST(StereoCalibTool, BadArgumentsExitTwoWithOneLineAndNoOutput) {
+  // Each malformed argument: exit 2, one line on stderr naming it, no JSON.
+  const fs::path sample = OpenCvSampleFolder();
+  ASSERT_FALSE(sample.empty());
+  TempFolder tmp;
+  const fs::path out = tmp / "out.json";
+  const std::string left = "--left '" + (sample / "left[0-9]*.jpg").string() + "'";
+  const std::string right = "--right '" + (sample / "right[0-9]*.jpg").string() + "'";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {left + " " + right + " --board 9by6 --square 0.025", "9by6"},
+      {left + " " + right + " --board 9x6 --square -1", "square"},
+      {left + " " + right + " --board 9x6 --square abc", "--square"},
+      {left + " " + right + " --board 9x6 --square 0.025 --reject 0.5", "reject factor"},
+      {left + " " + right + " --board 9x6 --square 0.025 --loss tukey", "--loss"},
+      {left + " --board 9x6 --square 0.025", "--right"},
+      {"--board 9x6 --square 0.025", "--images"},
+      {left + " " + right + " --board 9x6 --square 0.025 --world nope.jpg", "nope.jpg"},
+      {left + " " + right + " --board 9x6 --square 0.025 --rational --scene-cameras '" +
+           (tmp / "c.yaml").string() + "'",
+       "--scene-cameras"},
+      {left + " " + right + " --board 9x6 --square 0.025 --yaml '" +
+           (tmp / "missing" / "c.yml").string() + "'",
+       "does not exist"},
+  };
+  for (const auto& [args, named] : cases) {
+    const ToolRun run = Calib(args + " --quiet --json '" + out.string() + "'", tmp.path());
+    ExpectBadInput(run, named, out, args);
+  }
+  EXPECT_EQ(tmp.Listing(), "");
+  const ToolRun no_json = Calib(left + " " + right + " --board 9x6 --square 0.025", tmp.path());
+  EXPECT_EQ(no_json.code, 2);
+  EXPECT_TRUE(Contains(no_json.err, "--json"));
+}
+
+}  // namespace
