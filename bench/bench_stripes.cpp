@@ -82,8 +82,6 @@ void BM_ExtractStripesBothImages(benchmark::State& state) {
 }
 BENCHMARK(BM_ExtractStripesBothImages)->Unit(benchmark::kMicrosecond);
 
-// The whole perception frame so far: extraction of both images, matching (row overlap, the
-// working-volume disparity window, lower-penalty conflicts), triangulation of every matched row.
 // The whole perception frame as stereo::Perceive runs it: extraction of both images, matching,
 // triangulation and segmentation into blobs, with the pipeline's defaults and each matcher.
 void BM_PerceptionFrame(benchmark::State& state) {
@@ -91,12 +89,23 @@ void BM_PerceptionFrame(benchmark::State& state) {
   stereo::PerceptionOptions options;
   options.matcher = static_cast<stereo::Matcher>(state.range(0));
   std::size_t points = 0, blobs = 0;
+  stereo::PerceptionTiming stages;  // summed over the iterations
   for (auto _ : state) {
     const auto frame = stereo::Perceive(s, options);
     points = frame->points();
     blobs = frame->segmentation.blobs.size();
+    stages.extraction_ms += frame->timing.extraction_ms;
+    stages.matching_ms += frame->timing.matching_ms;
+    stages.triangulation_ms += frame->timing.triangulation_ms;
+    stages.segmentation_ms += frame->timing.segmentation_ms;
     benchmark::DoNotOptimize(points);
   }
+  // Each stage's mean time within the frame, in microseconds.
+  const double per_us = 1000.0 / static_cast<double>(state.iterations());
+  state.counters["extract_us"] = stages.extraction_ms * per_us;
+  state.counters["match_us"] = stages.matching_ms * per_us;
+  state.counters["tri_us"] = stages.triangulation_ms * per_us;
+  state.counters["segment_us"] = stages.segmentation_ms * per_us;
   state.SetLabel(stereo::MatcherName(options.matcher));
   state.counters["points"] = static_cast<double>(points);
   state.counters["blobs"] = static_cast<double>(blobs);

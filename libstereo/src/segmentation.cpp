@@ -2,12 +2,12 @@
 #include "stereo/segmentation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
-#include <unordered_map>
 
 namespace stereo {
 namespace {
@@ -35,13 +35,33 @@ std::int64_t CellKey(std::int64_t x, std::int64_t y, std::int64_t z) {
   return ((x + kOffset) << 42) | ((y + kOffset) << 21) | (z + kOffset);
 }
 
+// Neighbour offsets: the later half of the 5 x 5 x 5 block of cells of side `side` whose boxes
+// come within r (58 of them for side r / sqrt(3)).
+std::vector<Eigen::Vector3i> NeighbourOffsets(double side, double r2) {
+  std::vector<Eigen::Vector3i> offsets;
+  for (int dx = -2; dx <= 2; ++dx) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dz = -2; dz <= 2; ++dz) {
+        if (dx < 0 || (dx == 0 && (dy < 0 || (dy == 0 && dz <= 0)))) continue;
+        auto gap = [side](int d) { return std::max(0, std::abs(d) - 1) * side; };
+        if (gap(dx) * gap(dx) + gap(dy) * gap(dy) + gap(dz) * gap(dz) < r2) {
+          offsets.emplace_back(dx, dy, dz);
+        }
+      }
+    }
+  }
+  return offsets;
+}
+
 // Euclidean clustering of `points` (two points closer than r are one cluster; `previous[i]`, when
 // >= 0, is a point i may also be joined to directly) on a grid of cells of side r / sqrt(3),
 // whose points all lie within r of each other and so are joined without a test. Two neighbouring
 // cells (within two cells, boxes closer than r) are compared point by point only while they are
 // still in different clusters, so that a dense surface costs a few tests per cell rather than per
-// point pair. Cells are found through a dense index over the points' bounding box (a sorted key
-// list when the box is too large). Returns, for each point, its cluster's representative.
+// point pair. Cells come from a dense index over the points' bounding box, the points sorted
+// into them by a radix sort (x, then y, then z, then point order); when the box is too large for
+// that, from a sorted list of packed cell keys, which orders cells and points the same way.
+// Returns, for each point, its cluster's representative.
 std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
                          const std::vector<int>& previous, double r) {
   const int n = static_cast<int>(points.size());
@@ -55,81 +75,106 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
     lo = lo.cwiseMin(at[i]);
     hi = hi.cwiseMax(at[i]);
   }
-  // Cells in key order: points sorted by packed cell coordinates.
-  std::vector<std::pair<std::int64_t, int>> order(n);
-  for (int i = 0; i < n; ++i) order[i] = {CellKey(at[i].x(), at[i].y(), at[i].z()), i};
-  std::sort(order.begin(), order.end());
-  std::vector<int> begin, cell_of(n);
-  std::vector<std::int64_t> keys;
-  for (int k = 0; k < n; ++k) {
-    if (k == 0 || order[k].first != order[k - 1].first) {
-      begin.push_back(k);
-      keys.push_back(order[k].first);
-    }
-    cell_of[order[k].second] = static_cast<int>(keys.size()) - 1;
-  }
-  const int cells = static_cast<int>(keys.size());
-  begin.push_back(n);
   // The dense index: 2 cells of padding on every side so that neighbours need no bounds test.
   const Eigen::Vector3i dims = (hi - lo).array() + 5;
   const std::int64_t volume = std::int64_t{dims.x()} * dims.y() * dims.z();
+  const bool use_dense = volume <= (std::int64_t{1} << 21);
+  auto dense_index = [&](const Eigen::Vector3i& g) {
+    const Eigen::Vector3i d = g - lo + Eigen::Vector3i::Constant(2);
+    return (std::int64_t{d.x()} * dims.y() + d.y()) * dims.z() + d.z();
+  };
+
+  std::vector<int> sorted(n);  // point indices in cell order
+  std::vector<int> begin;      // cell c holds sorted[begin[c] .. begin[c + 1])
+  std::vector<int> cell_of(n);
+  std::vector<std::int64_t> cell_index;  // each cell's dense index or packed key
+  begin.reserve(n);
+  cell_index.reserve(n);  // each cell's dense index or packed key
   std::vector<int> dense;
-  if (volume <= (std::int64_t{1} << 21)) {
+  if (use_dense) {
+    // Points sorted by dense index with two passes of a stable 11-bit radix sort (the index
+    // has at most 21 bits), so that points keep their order within a cell.
+    std::vector<std::uint32_t> index(n);
+    for (int i = 0; i < n; ++i) index[i] = static_cast<std::uint32_t>(dense_index(at[i]));
+    std::vector<int> buffer(n);
+    for (int i = 0; i < n; ++i) buffer[i] = i;
+    for (const int shift : {0, 11}) {
+      std::array<int, 2049> bucket{};
+      for (int i = 0; i < n; ++i) ++bucket[((index[i] >> shift) & 2047u) + 1];
+      for (int b = 0; b < 2048; ++b) bucket[b + 1] += bucket[b];
+      for (const int i : buffer) sorted[bucket[(index[i] >> shift) & 2047u]++] = i;
+      buffer.swap(sorted);
+    }
+    sorted.swap(buffer);
     dense.assign(static_cast<std::size_t>(volume), -1);
-    for (int c = 0; c < cells; ++c) {
-      const Eigen::Vector3i g = at[order[begin[c]].second] - lo + Eigen::Vector3i::Constant(2);
-      dense[(std::int64_t{g.x()} * dims.y() + g.y()) * dims.z() + g.z()] = c;
+    for (int k = 0; k < n; ++k) {
+      const std::uint32_t v = index[sorted[k]];
+      if (k == 0 || v != index[sorted[k - 1]]) {
+        dense[v] = static_cast<int>(begin.size());
+        begin.push_back(k);
+        cell_index.push_back(v);
+      }
+      cell_of[sorted[k]] = static_cast<int>(begin.size()) - 1;
+    }
+  } else {
+    std::vector<std::pair<std::int64_t, int>> order(n);
+    for (int i = 0; i < n; ++i) order[i] = {CellKey(at[i].x(), at[i].y(), at[i].z()), i};
+    std::sort(order.begin(), order.end());
+    for (int k = 0; k < n; ++k) {
+      if (k == 0 || order[k].first != order[k - 1].first) {
+        begin.push_back(k);
+        cell_index.push_back(order[k].first);
+      }
+      sorted[k] = order[k].second;
+      cell_of[order[k].second] = static_cast<int>(begin.size()) - 1;
     }
   }
-  auto find_cell = [&](const Eigen::Vector3i& g) {
-    if (!dense.empty()) {
-      const Eigen::Vector3i d = g - lo + Eigen::Vector3i::Constant(2);
-      return dense[(std::int64_t{d.x()} * dims.y() + d.y()) * dims.z() + d.z()];
-    }
-    const std::int64_t key = CellKey(g.x(), g.y(), g.z());
-    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
-    return it != keys.end() && *it == key ? static_cast<int>(it - keys.begin()) : -1;
-  };
+  const int cells = static_cast<int>(begin.size());
+  begin.push_back(n);
+
   UnionFind sets(cells);
   for (int i = 0; i < n; ++i) {
     if (previous[i] >= 0 && (points[i] - points[previous[i]]).squaredNorm() < r2) {
       sets.Join(cell_of[i], cell_of[previous[i]]);
     }
   }
-  // Neighbour offsets: the later half of the 5 x 5 x 5 block whose boxes come within r.
-  std::vector<Eigen::Vector3i> offsets;
-  for (int dx = -2; dx <= 2; ++dx) {
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dz = -2; dz <= 2; ++dz) {
-        if (dx < 0 || (dx == 0 && (dy < 0 || (dy == 0 && dz <= 0)))) continue;
-        auto gap = [side](int d) { return std::max(0, std::abs(d) - 1) * side; };
-        if (gap(dx) * gap(dx) + gap(dy) * gap(dy) + gap(dz) * gap(dz) < r2) {
-          offsets.emplace_back(dx, dy, dz);
-        }
+  const std::vector<Eigen::Vector3i> offsets = NeighbourOffsets(side, r2);
+  std::vector<std::int64_t> linear;  // the offsets as steps in the dense index
+  for (const Eigen::Vector3i& o : offsets) {
+    linear.push_back((std::int64_t{o.x()} * dims.y() + o.y()) * dims.z() + o.z());
+  }
+  auto near = [&](int c, int other) {
+    for (int a = begin[c]; a < begin[c + 1]; ++a) {
+      const Eigen::Vector3d& p = points[sorted[a]];
+      for (int b = begin[other]; b < begin[other + 1]; ++b) {
+        if ((p - points[sorted[b]]).squaredNorm() < r2) return true;
       }
     }
-  }
+    return false;
+  };
   for (int c = 0; c < cells; ++c) {
-    const Eigen::Vector3i& here = at[order[begin[c]].second];
-    for (const Eigen::Vector3i& offset : offsets) {
-      const int other = find_cell(here + offset);
-      if (other < 0 || sets.Find(c) == sets.Find(other)) continue;
-      bool near = false;
-      for (int a = begin[c]; a < begin[c + 1] && !near; ++a) {
-        const Eigen::Vector3d& p = points[order[a].second];
-        for (int b = begin[other]; b < begin[other + 1]; ++b) {
-          if ((p - points[order[b].second]).squaredNorm() < r2) {
-            near = true;
-            break;
-          }
-        }
+    int root = sets.Find(c);
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      int other;
+      if (use_dense) {
+        other = dense[cell_index[c] + linear[k]];
+      } else {
+        const Eigen::Vector3i g = at[sorted[begin[c]]] + offsets[k];
+        const std::int64_t key = CellKey(g.x(), g.y(), g.z());
+        const auto it = std::lower_bound(cell_index.begin(), cell_index.end(), key);
+        other =
+            it != cell_index.end() && *it == key ? static_cast<int>(it - cell_index.begin()) : -1;
       }
-      if (near) sets.Join(c, other);
+      if (other < 0 || sets.Find(other) == root) continue;
+      if (near(c, other)) {
+        sets.Join(c, other);
+        root = sets.Find(c);
+      }
     }
   }
-  std::vector<int> root(n);
-  for (int i = 0; i < n; ++i) root[i] = sets.Find(cell_of[i]);
-  return root;
+  std::vector<int> representative(n);
+  for (int i = 0; i < n; ++i) representative[i] = sets.Find(cell_of[i]);
+  return representative;
 }
 
 }  // namespace
@@ -177,10 +222,11 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   out.labels.assign(flat, -1);
   const int n = static_cast<int>(points.size());
   const std::vector<int> root = Cluster(points, previous, options.cluster_radius_m);
-  std::unordered_map<int, std::vector<int>> clusters;
+  // Members of each cluster, by representative (a cell number below n), in point order.
+  std::vector<std::vector<int>> clusters(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) clusters[root[i]].push_back(i);
   std::vector<std::vector<int>> kept;
-  for (auto& [representative, members] : clusters) {
+  for (std::vector<int>& members : clusters) {
     if (static_cast<int>(members.size()) >= options.min_points) kept.push_back(std::move(members));
   }
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {
@@ -197,7 +243,10 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
       top = std::max(top, points[i].z());
       out.labels[input_index[i]] = blob.id;
     }
-    const cv::RotatedRect rect = cv::minAreaRect(footprint);
+    // The smallest rectangle around the points is the smallest around their convex hull.
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(footprint, hull);
+    const cv::RotatedRect rect = cv::minAreaRect(hull);
     // OpenCV's angle is in degrees; the rectangle's own x runs along `width`. Bring the yaw into
     // (-pi/2, pi/2] (a box looks the same turned by pi).
     double yaw = rect.angle * std::numbers::pi / 180.0;
@@ -208,8 +257,6 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
     blob.yaw = yaw;
     blob.size = {sx, sy, blob.height};
     blob.centroid = {rect.center.x, rect.center.y, options.table_z + blob.height / 2};
-    std::vector<cv::Point2f> hull;
-    cv::convexHull(footprint, hull);
     for (const auto& h : hull) blob.footprint_hull.emplace_back(h.x, h.y);
     out.blobs.push_back(std::move(blob));
   }
