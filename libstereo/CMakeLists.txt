@@ -23,11 +23,13 @@ target_link_libraries(stereo
   PUBLIC Eigen3::Eigen opencv_core
   PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
-# stereo::calib: chessboard calibration (stereo/calibrate.hpp). A library of its own so that
-# only its users link Ceres, whose headers stay inside src/calibrate_ceres.cpp. Built for the
-# project's tools and tests; not installed (the installed package does not depend on Ceres).
+# stereo::calib: chessboard calibration (stereo/calibrate.hpp) and the DLT (stereo/dlt.hpp). A
+# library of its own so that only its users link Ceres, whose headers stay inside
+# src/calibrate_ceres.cpp. Built for the project's tools and tests; not installed (the installed
+# package does not depend on Ceres).
 find_package(Ceres 2 REQUIRED)
-add_library(stereo_calib STATIC src/calibrate.cpp src/calibrate_ceres.cpp src/calibrate_output.cpp)
+add_library(stereo_calib STATIC src/calibrate.cpp src/calibrate_ceres.cpp src/calibrate_output.cpp
+  src/dlt.cpp)
 add_library(stereo::calib ALIAS stereo_calib)
 set_target_properties(stereo_calib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stereo_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -59,6 +59,26 @@ struct RightCornerCost {
   Eigen::Vector2d q;
 };
 
+// r = pixel - (P X)_{0,1} / (P X)_2 for the row-major 3x4 matrix P.
+struct ProjectionMatrixCost {
+  ProjectionMatrixCost(const Eigen::Vector3d& point, const Eigen::Vector2d& observed)
+      : X(point), q(observed) {}
+
+  template <typename T>
+  bool operator()(const T* P, T* residual) const {
+    T x[3];
+    for (int r = 0; r < 3; ++r) {
+      x[r] = P[4 * r] * X.x() + P[4 * r + 1] * X.y() + P[4 * r + 2] * X.z() + P[4 * r + 3];
+    }
+    residual[0] = T(q.x()) - x[0] / x[2];
+    residual[1] = T(q.y()) - x[1] / x[2];
+    return true;
+  }
+
+  Eigen::Vector3d X;
+  Eigen::Vector2d q;
+};
+
 ceres::LossFunction* MakeLoss(RobustLoss loss, double scale) {
   switch (loss) {
     case RobustLoss::kHuber:
@@ -172,6 +192,31 @@ Expected<RefineResult> Refine(RefineProblem& p) {
     result.translation_covariance = variance * pose.bottomRightCorner<3, 3>();
   }
   return result;
+}
+
+Expected<void> RefineProjectionMatrix(std::array<double, 12>& P,
+                                      const std::vector<Eigen::Vector3d>& points,
+                                      const std::vector<Eigen::Vector2d>& pixels) {
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ProjectionMatrixCost, 2, 12>(
+                                 new ProjectionMatrixCost(points[i], pixels[i])),
+                             nullptr, P.data());
+  }
+  problem.SetManifold(P.data(), new ceres::SphereManifold<12>());
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-15;
+  options.gradient_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-14;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    return Unexpected("the refinement of the 3x4 matrix failed: " + summary.message);
+  }
+  return {};
 }
 
 }  // namespace stereo::internal

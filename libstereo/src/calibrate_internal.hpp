@@ -85,4 +85,11 @@ struct RefineResult {
 // An Error when the solver fails or leaves non-finite values.
 Expected<RefineResult> Refine(RefineProblem& problem);
 
+// Minimises the reprojection error sum |pixel_i - project(P, X_i)|^2 over P (row-major, kept on
+// the unit sphere of 12 numbers: P's scale is not determined), in place. An Error when the
+// solver fails.
+Expected<void> RefineProjectionMatrix(std::array<double, 12>& P_row_major,
+                                      const std::vector<Eigen::Vector3d>& points,
+                                      const std::vector<Eigen::Vector2d>& pixels);
+
 }  // namespace stereo::internal

@@ -51,17 +51,23 @@ Expected<std::string> SceneCamerasYaml(const Calibration& c) {
         "a stripe-scene/1 camera holds five distortion coefficients: calibrate with the "
         "five-parameter lens model");
   }
+  return SceneCamerasYaml(c.left_camera, c.right_camera, c.image_size,
+                          "world frame: " + c.world_frame);
+}
+
+std::string SceneCamerasYaml(const CameraModel& left, const CameraModel& right, cv::Size image_size,
+                             const std::string& comment) {
   // SceneYaml writes the format exactly; the block is its image_size and cameras lines.
   Scene scene;
-  scene.width = c.image_size.width;
-  scene.height = c.image_size.height;
-  scene.left = c.left_camera;
-  scene.right = c.right_camera;
+  scene.width = image_size.width;
+  scene.height = image_size.height;
+  scene.left = left;
+  scene.right = right;
   const std::string text = SceneYaml(scene);
   const std::size_t begin = text.find("image_size:");
   const std::size_t end = text.find("\ntable:");
   HMI_CHECK(begin != std::string::npos && end != std::string::npos && begin < end);
-  return "# world frame: " + c.world_frame + "\n" + text.substr(begin, end - begin + 1);
+  return "# " + comment + "\n" + text.substr(begin, end - begin + 1);
 }
 
 }  // namespace stereo

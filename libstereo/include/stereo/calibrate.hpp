@@ -161,4 +161,9 @@ std::string OpenCvYaml(const Calibration& calibration);
 // holds five coefficients).
 Expected<std::string> SceneCamerasYaml(const Calibration& calibration);
 
+// The same block for any two cameras of images `image_size`; `comment` becomes its first line
+// ("# ...").
+std::string SceneCamerasYaml(const CameraModel& left, const CameraModel& right, cv::Size image_size,
+                             const std::string& comment);
+
 }  // namespace stereo
