@@ -30,4 +30,4 @@ hmi_add_tool(stripe-match stereo::stereo point_cloud_io opencv_imgproc opencv_im
   nlohmann_json::nlohmann_json)
 hmi_add_tool(stripe-eval stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
 hmi_add_tool(stereo-calib stereo::calib opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
-target_sources(stereo-calib PRIVATE stereo-calib/residual_plot.cpp)
+target_sources(stereo-calib PRIVATE stereo-calib/residual_plot.cpp stereo-calib/dlt_command.cpp)

@@ -3,6 +3,7 @@
 //   stereo-calib --left 'data/left*.jpg' --right 'data/right*.jpg' --board 9x6 --square 0.025
 //                --json calib.json --yaml calib.yml --plot residuals.png --scene-cameras cams.yaml
 //   stereo-calib --images 'cam/*.png' --board 9x6 --square 0.025 --json camera.json
+//   stereo-calib dlt --points marker_run.csv --json dlt.json   (the paper's DLT, dlt_command.hpp)
 //
 // Views whose board is not found are listed and skipped. Every output is written after the whole
 // calibration succeeded, each through a temporary file and a rename.
@@ -19,6 +20,7 @@
 #include "common/picture.hpp"
 #include "common/progress.hpp"
 #include "common/tool.hpp"
+#include "dlt_command.hpp"
 #include "residual_plot.hpp"
 #include "stereo/calibrate.hpp"
 #include "stereo/file_io.hpp"
@@ -161,9 +163,10 @@ int main(int argc, char** argv) {
   left_flag->needs(right_flag);
   right_flag->needs(left_flag);
   images_flag->excludes(left_flag)->excludes(right_flag);
-  app.add_option("--board", board_text, "inner corners WxH, e.g. 9x6")->required();
-  app.add_option("--square", square_m, "the side of a square in metres")->required();
-  app.add_option("--json", json_out, "write the calibration here (JSON)")->required();
+  // --board, --square and --json are required unless the dlt subcommand runs (checked below).
+  app.add_option("--board", board_text, "inner corners WxH, e.g. 9x6 (required)");
+  auto* square_flag = app.add_option("--square", square_m, "the side of a square in metres");
+  app.add_option("--json", json_out, "write the calibration here (JSON; required)");
   app.add_option("--yaml", yaml_out, "write an OpenCV FileStorage YAML here");
   app.add_option("--plot", plot_out, "write the residual plot here (PNG)");
   app.add_option("--scene-cameras", cameras_out,
@@ -185,7 +188,41 @@ int main(int argc, char** argv) {
   app.add_option("--min-views", min_views, "fewest usable views")->capture_default_str();
   app.add_flag("--no-refine", no_refine, "keep OpenCV's estimates (no Ceres refinement)");
   app.add_flag("--quiet", quiet, "no progress lines");
+  tools::DltRun dlt_run;
+  std::string dlt_size;
+  auto* dlt = app.add_subcommand(
+      "dlt",
+      "The paper's method: each camera's 3x4 matrix from a marker run (normalised DLT, then a "
+      "Ceres refinement), and each row's triangulation error in the robot frame.\n"
+      "  e.g. stereo-calib dlt --points marker_run.csv --json dlt.json");
+  dlt->add_option("--points", dlt_run.points_csv,
+                  "CSV rows X,Y,Z (robot frame, metres),u_left,v_left,u_right,v_right")
+      ->required();
+  dlt->add_option("--json", dlt_run.json_out, "write the matrices and residuals here")->required();
+  auto* dlt_cameras = dlt->add_option("--scene-cameras", dlt_run.cameras_out,
+                                      "write a stripe-scene/1 cameras block here");
+  dlt->add_option("--image-size", dlt_size, "WxH pixels, for --scene-cameras")->needs(dlt_cameras);
+  dlt_cameras->needs("--image-size");
+  dlt->add_flag("--quiet", dlt_run.quiet, "no summary line");
   if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
+  if (dlt->parsed()) {
+    if (!dlt_size.empty()) {
+      int width = 0, height = 0;
+      char extra = 0;
+      if (std::sscanf(dlt_size.c_str(), "%dx%d%c", &width, &height, &extra) != 2 || width <= 0 ||
+          height <= 0) {
+        return tools::BadInput("stereo-calib dlt",
+                               "--image-size '" + dlt_size + "' must be WxH pixels (e.g. 640x486)");
+      }
+      dlt_run.image_size = cv::Size(width, height);
+    }
+    return tools::RunDlt(dlt_run);
+  }
+  for (const auto& [value, flag] : {std::pair{!board_text.empty(), "--board"},
+                                    {square_flag->count() > 0, "--square"},
+                                    {!json_out.empty(), "--json"}}) {
+    if (!value) return tools::BadInput(kTool, std::string(flag) + " is required (see --help)");
+  }
 
   const bool stereo_rig = !left_glob.empty();
   if (!stereo_rig && images_glob.empty()) {
