@@ -11,7 +11,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "calibrate_fixtures.hpp"
+#include "dlt_fixtures.hpp"
 #include "stereo/file_io.hpp"
+#include "stereo/scene.hpp"
 #include "temp_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -224,6 +226,85 @@ TEST(StereoCalibTool, BadArgumentsExitTwoWithOneLineAndNoOutput) {
   const ToolRun no_json = Calib(left + " " + right + " --board 9x6 --square 0.025", tmp.path());
   EXPECT_EQ(no_json.code, 2);
   EXPECT_TRUE(Contains(no_json.err, "--json"));
+}
+
+// The rig's marker run as the CSV stereo-calib dlt reads, with a header line.
+std::string MarkerCsv(const stereo::testing::MarkerRunRig& rig) {
+  std::string csv = "X,Y,Z,u_left,v_left,u_right,v_right\n";
+  char row[256];
+  for (std::size_t i = 0; i < rig.points.size(); ++i) {
+    std::snprintf(row, sizeof row, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", rig.points[i].x(),
+                  rig.points[i].y(), rig.points[i].z(), rig.left[i].x(), rig.left[i].y(),
+                  rig.right[i].x(), rig.right[i].y());
+    csv += row;
+  }
+  return csv;
+}
+
+TEST(StereoCalibTool, DltFromAMarkerRunReportsPixelsAndMillimetres) {
+  // dlt on a noise-free run: both matrices, sub-0.05 px residuals, sub-0.01 mm triangulation,
+  // and a cameras block that a scene.yaml reads back to the same matrices.
+  stereo::testing::MarkerRunRig rig;
+  rig.Run(0.0, 1);
+  TempFolder tmp;
+  ASSERT_TRUE(stereo::WriteFileAtomically(tmp / "run.csv", MarkerCsv(rig)).has_value());
+  const ToolRun run = Calib("dlt --points '" + (tmp / "run.csv").string() + "' --json '" +
+                                (tmp / "dlt.json").string() + "' --scene-cameras '" +
+                                (tmp / "cams.yaml").string() + "' --image-size 640x486",
+                            tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto json = nlohmann::json::parse(*stereo::ReadTextFile(tmp / "dlt.json"));
+  EXPECT_EQ(json["points"].get<int>(), 48);
+  EXPECT_EQ(json["P_left"].size(), 12u);
+  EXPECT_LT(json["left"]["reprojection_max_px"].get<double>(), 0.05);
+  EXPECT_LT(json["right"]["reprojection_max_px"].get<double>(), 0.05);
+  EXPECT_LT(json["triangulation"]["max_mm"].get<double>(), 0.01);
+  const auto scene = stereo::ParseSceneYaml(
+      "format: stripe-scene/1\n" + *stereo::ReadTextFile(tmp / "cams.yaml") +
+          "table: { z: 0.0 }\nimages:\n  stripes: { left: l.png, right: r.png }\n",
+      "scene.yaml");
+  ASSERT_TRUE(scene.has_value()) << scene.error().message;
+  const stereo::Matrix34d truth = rig.P_left / rig.P_left.block<1, 3>(2, 0).norm();
+  EXPECT_LT((scene->left.P - truth).norm(), 1e-6 * truth.norm());
+}
+
+TEST(StereoCalibTool, DltRefusesDegenerateAndMalformedRuns) {
+  // Coplanar markers, too few rows, a malformed row, a missing file: exit 2, one line, no JSON.
+  stereo::testing::MarkerRunRig rig;
+  rig.Run(0.0, 1);
+  TempFolder tmp;
+  stereo::testing::MarkerRunRig flat = rig;
+  flat.points.clear();
+  flat.left.clear();
+  flat.right.clear();
+  for (std::size_t i = 0; i < rig.points.size(); ++i) {
+    if (rig.points[i].z() != 0.0) continue;
+    flat.points.push_back(rig.points[i]);
+    flat.left.push_back(rig.left[i]);
+    flat.right.push_back(rig.right[i]);
+  }
+  stereo::testing::MarkerRunRig few = rig;
+  few.points.resize(5);
+  ASSERT_TRUE(stereo::WriteFileAtomically(tmp / "flat.csv", MarkerCsv(flat)).has_value());
+  ASSERT_TRUE(stereo::WriteFileAtomically(tmp / "few.csv", MarkerCsv(few)).has_value());
+  ASSERT_TRUE(stereo::WriteFileAtomically(tmp / "bad.csv", "X,Y,Z\n1,2,3,4,5,6\n").has_value());
+  const fs::path out = tmp / "out.json";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"flat.csv", "degenerate configuration: the points lie on one plane"},
+      {"few.csv", "degenerate configuration: 5 correspondences"},
+      {"bad.csv", "bad.csv:2: expected 7 numbers"},
+      {"missing.csv", "missing.csv: no such file"},
+  };
+  for (const auto& [file, named] : cases) {
+    const ToolRun run = Calib(
+        "dlt --points '" + (tmp / file).string() + "' --json '" + out.string() + "'", tmp.path());
+    ExpectBadInput(run, named, out, file);
+  }
+  const ToolRun no_size =
+      Calib("dlt --points '" + (tmp / "flat.csv").string() + "' --json '" + out.string() +
+                "' --scene-cameras '" + (tmp / "c.yaml").string() + "'",
+            tmp.path());
+  ExpectBadInput(no_size, "--image-size", out, "no image size");
 }
 
 }  // namespace
