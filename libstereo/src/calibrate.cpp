@@ -215,33 +215,80 @@ Expected<void> Seed(Solve& s, cv::Size size, const CalibrationOptions& options) 
   return {};
 }
 
-// The worst-direction 1-sigma projection uncertainty at the image centre and corners: the pixel
-// is unprojected with the solution and projected again while the intrinsics vary, the
-// Jacobian (central differences) propagating their covariance.
+// Jacobians of the pixel of the camera-frame direction v: with respect to the intrinsics
+// (2 x n) and to a small rotation w of the direction, R(w) v ~ v + w x v (2 x 3); central
+// differences.
+struct PixelJacobians {
+  Eigen::MatrixXd intrinsics;
+  Eigen::Matrix<double, 2, 3> rotation;
+};
+
+PixelJacobians Jacobians(const Intrinsics& x, int n, const Eigen::Vector3d& v) {
+  PixelJacobians J{Eigen::MatrixXd(2, n), Eigen::Matrix<double, 2, 3>()};
+  for (int j = 0; j < n; ++j) {
+    const double step = 1e-6 * std::max(1.0, std::abs(x[j]));
+    Intrinsics plus = x, minus = x;
+    plus[j] += step;
+    minus[j] -= step;
+    Eigen::Vector2d a, b;
+    internal::ProjectThroughLens(plus.data(), v.data(), a.data());
+    internal::ProjectThroughLens(minus.data(), v.data(), b.data());
+    J.intrinsics.col(j) = (a - b) / (2 * step);
+  }
+  constexpr double kAngle = 1e-7;
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d turn = kAngle * Eigen::Vector3d::Unit(j).cross(v);
+    const Eigen::Vector3d plus = v + turn, minus = v - turn;
+    Eigen::Vector2d a, b;
+    internal::ProjectThroughLens(x.data(), plus.data(), a.data());
+    internal::ProjectThroughLens(x.data(), minus.data(), b.data());
+    J.rotation.col(j) = (a - b) / (2 * kAngle);
+  }
+  return J;
+}
+
+// The directions of `pixels` in the camera frame (z = 1), undistorted to convergence.
+std::vector<Eigen::Vector3d> Directions(const CameraIntrinsics& camera,
+                                        const std::vector<cv::Point2d>& pixels) {
+  std::vector<cv::Point2d> normalised;
+  cv::undistortPoints(
+      pixels, normalised, CvK(camera), CvD(camera), cv::noArray(), cv::noArray(),
+      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-12));
+  std::vector<Eigen::Vector3d> out;
+  for (const cv::Point2d& m : normalised) out.emplace_back(m.x, m.y, 1.0);
+  return out;
+}
+
+// The worst-direction 1-sigma uncertainty of the projection at the image centre and corners.
+// The intrinsics' covariance is propagated to the pixel of a fixed direction, after taking out
+// the part of each intrinsics change that a rotation of the camera undoes (the extrinsics absorb
+// it, as in mrcal): the rotation w = -H dtheta that best cancels dq = J_theta dtheta over a 16 x
+// 12 grid of pixels covering the image, H = (sum J_w^T J_w)^-1 sum J_w^T J_theta, so that
+// dq = (J_theta - J_w H) dtheta and Sigma_q = J' Sigma_theta J'^T.
 std::vector<double> ProjectionSigma(const Intrinsics& x, const Eigen::MatrixXd& covariance,
                                     LensModel lens, cv::Size size) {
   if (covariance.size() == 0) return {};
   const int n = IntrinsicsCount(lens);
   const CameraIntrinsics camera = FromIntrinsics(x, lens);
   const double w = size.width - 1, h = size.height - 1;
+  std::vector<cv::Point2d> grid;
+  for (int i = 0; i < 16; ++i) {
+    for (int j = 0; j < 12; ++j) grid.emplace_back(w * (i + 0.5) / 16, h * (j + 0.5) / 12);
+  }
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(3, n);
+  for (const Eigen::Vector3d& v : Directions(camera, grid)) {
+    const PixelJacobians J = Jacobians(x, n, v);
+    normal += J.rotation.transpose() * J.rotation;
+    cross += J.rotation.transpose() * J.intrinsics;
+  }
+  const Eigen::MatrixXd H = normal.ldlt().solve(cross);
   const std::vector<cv::Point2d> pixels = {{w / 2, h / 2}, {0, 0}, {w, 0}, {0, h}, {w, h}};
-  std::vector<cv::Point2d> normalised;
-  cv::undistortPoints(pixels, normalised, CvK(camera), CvD(camera));
   std::vector<double> sigma;
-  for (const cv::Point2d& m : normalised) {
-    const double point[3] = {m.x, m.y, 1.0};
-    Eigen::MatrixXd J(2, n);
-    for (int j = 0; j < n; ++j) {
-      const double step = 1e-6 * std::max(1.0, std::abs(x[j]));
-      Intrinsics plus = x, minus = x;
-      plus[j] += step;
-      minus[j] -= step;
-      Eigen::Vector2d a, b;
-      internal::ProjectThroughLens(plus.data(), point, a.data());
-      internal::ProjectThroughLens(minus.data(), point, b.data());
-      J.col(j) = (a - b) / (2 * step);
-    }
-    const Eigen::Matrix2d S = J * covariance * J.transpose();
+  for (const Eigen::Vector3d& v : Directions(camera, pixels)) {
+    const PixelJacobians J = Jacobians(x, n, v);
+    const Eigen::MatrixXd compensated = J.intrinsics - J.rotation * H;
+    const Eigen::Matrix2d S = compensated * covariance * compensated.transpose();
     sigma.push_back(std::sqrt(
         std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff())));
   }

@@ -90,7 +90,8 @@ struct CameraIntrinsics {
   double rms_px = 0.0;        // over this camera's corners in the views used
   // 1-sigma (worst direction) uncertainty of the projection at the image centre and its four
   // corners (top-left, top-right, bottom-left, bottom-right), in pixels, from the intrinsics'
-  // covariance with the point held fixed in the camera frame.
+  // covariance, for a direction fixed in the camera frame up to the camera rotation that best
+  // absorbs the change of the intrinsics (docs/calibration.md).
   std::vector<double> projection_sigma_px;
 };
 
