@@ -282,6 +282,11 @@ TEST(CalibrateSynthetic, NoiseFreeViewsRecoverTheCamerasExactly) {
   cv::cv2eigen(cv::Mat(R_true), R_eigen);
   EXPECT_LT((c->R - R_eigen).norm(), 1e-6);
   EXPECT_LT(c->epipolar_error_px, 1e-4);
+  std::printf(
+      "synthetic noise-free: RMS %.2e px, left fx error %.2e px, right cx error %.2e px, T error "
+      "%.2e m, R error %.2e\n",
+      c->rms_px, c->left.K(0, 0) - rig.K_left(0, 0), c->right.K(0, 2) - rig.K_right(0, 2),
+      (c->T - T_true).norm(), (c->R - R_eigen).norm());
 }
 
 TEST(CalibrateSynthetic, NoisyViewsRecoverTheCamerasWithinTheirSigma) {
