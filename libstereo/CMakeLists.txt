@@ -15,10 +15,17 @@ hmi_library(stereo
   src/scene.cpp
   src/scene_folder.cpp
   src/segmentation.cpp
+  src/stripe_scan.cpp
   src/stripes.cpp
   src/triangulate.cpp
   src/truth.cpp
 )
+# The AVX2 row scan of stripe extraction, used where the CPU has AVX2 (chosen at run time).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(stereo PRIVATE src/stripe_scan_avx2.cpp)
+  set_source_files_properties(src/stripe_scan_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
+  target_compile_definitions(stereo PRIVATE HMI_STRIPE_SCAN_AVX2)
+endif()
 target_link_libraries(stereo
   PUBLIC Eigen3::Eigen opencv_core
   PRIVATE opencv_calib3d opencv_imgcodecs opencv_imgproc yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
@@ -29,7 +36,7 @@ target_link_libraries(stereo
 # package does not depend on Ceres).
 find_package(Ceres 2 REQUIRED)
 add_library(stereo_calib STATIC src/calibrate.cpp src/calibrate_ceres.cpp src/calibrate_output.cpp
-  src/dlt.cpp)
+  src/chessboard.cpp src/dlt.cpp)
 add_library(stereo::calib ALIAS stereo_calib)
 set_target_properties(stereo_calib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stereo_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -42,6 +42,12 @@ add_test(NAME Install.FindPackageFromAnotherProject
           "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(Install.FindPackageFromAnotherProject PROPERTIES TIMEOUT 600)
 hmi_add_test(test_stripes SOURCES test_stripes.cpp LIBS stereo::stereo synth::synth)
+# The row scan's versions against each other: an internal header of libstereo.
+hmi_add_test(test_stripe_scan SOURCES test_stripe_scan.cpp LIBS stereo::stereo)
+target_include_directories(test_stripe_scan PRIVATE ${PROJECT_SOURCE_DIR}/libstereo/src)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_definitions(test_stripe_scan PRIVATE HMI_STRIPE_SCAN_AVX2)
+endif()
 hmi_add_test(test_triangulate SOURCES test_triangulate.cpp LIBS stereo::stereo synth::synth)
 foreach(suite test_match test_match_candidates test_match_accuracy test_match_pieces)
   hmi_add_test(${suite} SOURCES ${suite}.cpp LIBS stereo::stereo synth::synth)

@@ -1,16 +1,16 @@
-// Stripe extraction: a row scan for prominent local maxima of the difference image (written so
-// the compiler vectorises it), sub-pixel centres from a log-parabola, and linking across rows.
+// Stripe extraction: a vectorised row scan for prominent local maxima of the difference image
+// (stripe_scan.hpp), sub-pixel centres from a log-parabola, and linking across rows.
 #include "stereo/stripes.hpp"
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "stripe_scan.hpp"
 
 namespace stereo {
 namespace {
@@ -23,25 +23,6 @@ const std::array<float, 256>& LogTable() {
     return t;
   }();
   return table;
-}
-
-// d = max(stripes - ambient, 0) for one row (OpenCV's 8-bit vector subtraction saturates).
-void DifferenceRow(const std::uint8_t* stripes, const std::uint8_t* ambient, int width,
-                   std::uint8_t* d) {
-  if (ambient == nullptr) {
-    std::copy(stripes, stripes + width, d);
-    return;
-  }
-  int x = 0;
-#if CV_SIMD128
-  for (; x + 16 <= width; x += 16) {
-    cv::v_store(d + x, cv::v_load(stripes + x) - cv::v_load(ambient + x));
-  }
-#endif
-  for (; x < width; ++x) {
-    const int v = stripes[x] - ambient[x];
-    d[x] = static_cast<std::uint8_t>(v > 0 ? v : 0);
-  }
 }
 
 // Robust noise sigma of d from every 8th row, measured on the signed difference stripes -
@@ -89,7 +70,7 @@ double NoiseSigma(const cv::Mat1b& stripes, const cv::Mat1b& ambient) {
 
 // The sub-pixel centre of a peak at x0 that is a plateau (d[x0 + 1] == d[x0]) or saturated (see
 // the header for the model); `end` is set to the last pixel of the plateau or saturated run. The
-// common peak, one pixel above both neighbours, is handled inline in FindPeaks.
+// common peak, one pixel above both neighbours, is handled inline in PeakCentres.
 float PlateauCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end) {
   const auto& ln = LogTable();
   end = x0;
@@ -110,19 +91,17 @@ struct Peak {
   float height;
 };
 
-// Finds the row's prominent local maxima and their sub-pixel centres into `peaks` (room for
-// width / 2 + 1), returns how many. A pixel is a candidate when it rises above its left neighbour
-// and not below its right one (a plateau counts once, at its left end), and stands the threshold
-// above the lower of x -+ radius (which implies that it reaches the threshold itself). Sixteen
-// pixels at a time with saturating 8-bit arithmetic; the candidates are read off bit masks.
-int FindPeaks(const std::uint8_t* d, const std::uint8_t* raw, int width, int radius,
-              std::uint8_t threshold, Peak* peaks) {
+// The sub-pixel centres of a row's candidate peaks (xs, increasing; see stripe_scan.hpp) into
+// `peaks`; returns how many. A candidate inside the previous peak's plateau or saturated run is
+// not a peak of its own.
+int PeakCentres(const std::uint8_t* d, const std::uint8_t* raw, int width, const std::int32_t* xs,
+                int candidates, Peak* peaks) {
   const auto& ln = LogTable();
-  const int lo = std::max(1, radius), hi = width - std::max(1, radius);
   int count = 0;
   int last_end = -1;
-  auto take = [&](int x) {
-    if (x <= last_end) return;  // inside the previous peak's plateau or saturated run
+  for (int k = 0; k < candidates; ++k) {
+    const int x = xs[k];
+    if (x <= last_end) continue;
     const int c = d[x];
     int end = x;
     float centre;
@@ -135,27 +114,6 @@ int FindPeaks(const std::uint8_t* d, const std::uint8_t* raw, int width, int rad
     }
     last_end = end;
     peaks[count++] = {centre, static_cast<float>(c)};
-  };
-  int x = lo;
-#if CV_SIMD128
-  const cv::v_uint8x16 t = cv::v_setall_u8(threshold), zero = cv::v_setzero_u8();
-  for (; x + 16 <= hi; x += 16) {
-    const cv::v_uint8x16 c = cv::v_load(d + x);
-    const cv::v_uint8x16 base = cv::v_min(cv::v_load(d + x - radius), cv::v_load(d + x + radius));
-    // Zero where c - base >= threshold and c >= d[x + 1] (u8 subtraction saturates at 0).
-    const cv::v_uint8x16 short_of = (t - (c - base)) | (cv::v_load(d + x + 1) - c);
-    const unsigned ok = static_cast<unsigned>(cv::v_signmask(short_of == zero));
-    const unsigned flat_left =
-        static_cast<unsigned>(cv::v_signmask((c - cv::v_load(d + x - 1)) == zero));
-    for (unsigned bits = ok & ~flat_left; bits != 0; bits &= bits - 1) {
-      take(x + std::countr_zero(bits));
-    }
-  }
-#endif
-  for (; x < hi; ++x) {
-    const int c = d[x];
-    const int base = std::min(d[x - radius], d[x + radius]);
-    if (c >= threshold && c - base >= threshold && c > d[x - 1] && c >= d[x + 1]) take(x);
   }
   return count;
 }
@@ -251,6 +209,8 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   const auto threshold = static_cast<std::uint8_t>(std::ceil(result.threshold_dn));
 
   std::vector<std::uint8_t> d(width);
+  std::vector<std::int32_t> candidates(width + 2);
+  const stripe_scan::ScanRowFunction scan_row = stripe_scan::SelectScanRow();
   // Room for a row's peaks and one sentinel.
   std::vector<Peak> peaks(width / 2 + 2);
   // Every record is a peak or a filled gap row: at most (max_gap_rows + 1) per peak.
@@ -308,9 +268,11 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
 
   const auto step = static_cast<float>(options.max_step_px);
   for (int y = 0; y < height; ++y) {
-    DifferenceRow(stripes[y], ambient.empty() ? nullptr : ambient[y], width, d.data());
+    const int candidate_count =
+        scan_row(stripes[y], ambient.empty() ? nullptr : ambient[y], width,
+                 options.prominence_radius, threshold, d.data(), candidates.data());
     const int peak_count =
-        FindPeaks(d.data(), stripes[y], width, options.prominence_radius, threshold, peaks.data());
+        PeakCentres(d.data(), stripes[y], width, candidates.data(), candidate_count, peaks.data());
     result.peaks += peak_count;
 
     // One walk over the row's peaks and the active segments, both sorted by x: a peak continues

@@ -1,0 +1,60 @@
+// The row scan of stripe extraction: the difference row d = max(stripes - ambient, 0) and the
+// candidate peak pixels of that row (see stereo/stripes.hpp for the rule). One portable version
+// (OpenCV's 128-bit universal intrinsics) and, on x86-64, one with AVX2 for CPUs that have it,
+// chosen once at run time; both give the same candidates.
+#pragma once
+
+#include <cstdint>
+
+namespace stereo::stripe_scan {
+
+// Writes d[0 .. width) and the candidates' x, increasing, into `xs` (room for width + 1
+// entries); returns how many. A candidate x in [max(1, radius), width - max(1, radius)) rises above
+// d[x - 1], is not below d[x + 1], and stands `threshold` above min(d[x - radius], d[x + radius]).
+// `ambient` may be null.
+using ScanRowFunction = int (*)(const std::uint8_t* stripes, const std::uint8_t* ambient, int width,
+                                int radius, std::uint8_t threshold, std::uint8_t* d,
+                                std::int32_t* xs);
+
+int ScanRowPortable(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
+                    std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs);
+#if defined(HMI_STRIPE_SCAN_AVX2)
+int ScanRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
+                std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs);
+#endif
+
+// The fastest version this CPU runs.
+ScanRowFunction SelectScanRow();
+
+// The scalar rule for x in [from, to), for rows too short for one vector.
+inline int ScanScalar(const std::uint8_t* d, int from, int to, int radius, std::uint8_t threshold,
+                      std::int32_t* xs, int count) {
+  for (int x = from; x < to; ++x) {
+    const int c = d[x];
+    const int base = d[x - radius] < d[x + radius] ? d[x - radius] : d[x + radius];
+    if (c >= threshold && c - base >= threshold && c > d[x - 1] && c >= d[x + 1]) xs[count++] = x;
+  }
+  return count;
+}
+
+// Appends x + i for every set bit i of `bits` (at most 32 bits); the first two without a branch
+// on their count (most blocks of 16 or 32 pixels hold zero, one or two stripe peaks). `xs` needs
+// room for one entry more than it receives.
+inline int AppendBits(std::uint64_t bits, int x, std::int32_t* xs, int count) {
+  constexpr std::uint64_t kSentinel = std::uint64_t{1} << 63;
+  xs[count] = x + __builtin_ctzll(bits | kSentinel);
+  count += bits != 0;
+  bits &= bits - 1;
+  xs[count] = x + __builtin_ctzll(bits | kSentinel);
+  count += bits != 0;
+  bits &= bits - 1;
+  for (; bits != 0; bits &= bits - 1) xs[count++] = x + __builtin_ctzll(bits);
+  return count;
+}
+
+// The bits of a block starting at `start` for pixels at or after `from` (from - start in [0, 32]).
+inline std::uint64_t BitsFrom(std::uint64_t bits, int start, int from) {
+  return bits & (~std::uint64_t{0} << (from - start));
+}
+
+}  // namespace stereo::stripe_scan
