@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "stripe_scan.hpp"
@@ -34,7 +35,8 @@ const std::array<float, 256>& LogTable() {
 double NoiseSigma(const cv::Mat1b& stripes, const cv::Mat1b& ambient) {
   std::array<std::array<std::int32_t, 512>, 4> histogram{};
   const int width = stripes.cols;
-  std::vector<std::int16_t> signed_row(width), step(width);
+  std::vector<std::int16_t> signed_row(width);
+  std::vector<std::uint16_t> step(width);
   std::int64_t count = 0;
   for (int y = 0; y < stripes.rows; y += 8) {
     const std::uint8_t* s = stripes[y];
@@ -45,11 +47,14 @@ double NoiseSigma(const cv::Mat1b& stripes, const cv::Mat1b& ambient) {
       for (int x = 0; x < width; ++x) signed_row[x] = static_cast<std::int16_t>(s[x] - a[x]);
     }
     const std::int16_t* d = signed_row.data();
-    std::int16_t* v = step.data();
-    for (int x = 0; x + 1 < width; ++x) {
-      const int diff = d[x + 1] - d[x];
-      v[x] = static_cast<std::int16_t>(diff < 0 ? -diff : diff);
+    std::uint16_t* v = step.data();
+    int i = 0;
+#if CV_SIMD128
+    for (; i + 9 <= width; i += 8) {  // |d[i + 1] - d[i]|, eight at a time (at most 510)
+      cv::v_store(v + i, cv::v_abs(cv::v_load(d + i + 1) - cv::v_load(d + i)));
     }
+#endif
+    for (; i + 1 < width; ++i) v[i] = static_cast<std::uint16_t>(std::abs(d[i + 1] - d[i]));
     int x = 0;
     for (; x + 4 < width; x += 4) {
       ++histogram[0][v[x]];
