@@ -177,6 +177,45 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
   return representative;
 }
 
+// The points that can be vertices of the convex hull (Akl and Toussaint's heuristic): the
+// extreme points in eight directions span a convex octagon inside the hull, and no point strictly
+// inside it is a vertex. On a blob's footprint that drops most points before the hull's sort.
+std::vector<cv::Point2f> HullCandidates(const std::vector<cv::Point2f>& points) {
+  if (points.size() < 16) return points;
+  // Extremes, counter-clockwise from the lowest: min y, max x - y, max x, max x + y, max y,
+  // min x - y, min x, min x + y (scores to maximise).
+  std::array<std::size_t, 8> extreme{};
+  std::array<float, 8> best;
+  best.fill(-std::numeric_limits<float>::infinity());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float x = points[i].x, y = points[i].y;
+    const std::array<float, 8> score = {-y, x - y, x, x + y, y, y - x, -x, -x - y};
+    for (int k = 0; k < 8; ++k) {
+      if (score[k] > best[k]) best[k] = score[k], extreme[k] = i;
+    }
+  }
+  std::vector<cv::Point2d> octagon;
+  for (const std::size_t i : extreme) {
+    const cv::Point2d p(points[i].x, points[i].y);
+    if (octagon.empty() || p != octagon.back()) octagon.push_back(p);
+  }
+  while (octagon.size() > 1 && octagon.back() == octagon.front()) octagon.pop_back();
+  if (octagon.size() < 3) return points;
+  auto strictly_inside = [&](const cv::Point2f& q) {
+    for (std::size_t k = 0; k < octagon.size(); ++k) {
+      const cv::Point2d& a = octagon[k];
+      const cv::Point2d& b = octagon[(k + 1) % octagon.size()];
+      if ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x) <= 0.0) return false;
+    }
+    return true;
+  };
+  std::vector<cv::Point2f> kept;
+  for (const cv::Point2f& q : points) {
+    if (!strictly_inside(q)) kept.push_back(q);
+  }
+  return kept;
+}
+
 }  // namespace
 
 Expected<void> SegmentationOptions::Validate() const {
@@ -198,17 +237,25 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   std::vector<Eigen::Vector3d> points;
   std::vector<int> input_index;  // position in the flat input order
   std::vector<int> previous;     // index in `points` of the previous point of the same polyline
+  std::size_t total = 0;
+  for (const StripePolyline& polyline : polylines) total += polyline.points.size();
+  points.reserve(total);
+  input_index.reserve(total);
+  previous.reserve(total);
+  // A point is an outlier unless |p|^2 <= max_range^2 (which NaN and infinity fail).
+  const double range2 = options.max_range_m * options.max_range_m;
+  const double table_top = options.table_z + options.above_table_m;
   int flat = 0;
   for (const StripePolyline& polyline : polylines) {
     int last = -1;
     for (const Eigen::Vector3d& p : polyline.points) {
       const int here = flat++;
-      if (!p.allFinite() || p.norm() > options.max_range_m) {
+      if (!(p.squaredNorm() <= range2)) {
         ++out.outliers;
         last = -1;
         continue;
       }
-      if (p.z() < options.table_z + options.above_table_m) {
+      if (p.z() < table_top) {
         ++out.table_points;
         last = -1;
         continue;
@@ -245,7 +292,7 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
     }
     // The smallest rectangle around the points is the smallest around their convex hull.
     std::vector<cv::Point2f> hull;
-    cv::convexHull(footprint, hull);
+    cv::convexHull(HullCandidates(footprint), hull);
     const cv::RotatedRect rect = cv::minAreaRect(hull);
     // OpenCV's angle is in degrees; the rectangle's own x runs along `width`. Bring the yaw into
     // (-pi/2, pi/2] (a box looks the same turned by pi).
