@@ -137,11 +137,23 @@ Expected<DisparityWindow> WorkingVolumeDisparity(const Matrix34d& P_left, const 
 
 namespace stereo::match_internal {
 
-bool RowsFree(std::span<const std::pair<int, int>> used, int lo, int hi) {
+RowLedger::RowLedger(std::size_t left_segments, std::size_t right_segments)
+    : left_head_(left_segments, -1), right_head_(right_segments, -1) {}
+
+bool RowLedger::Free(int head, int lo, int hi) const {
   const int allowed = std::min(kRowsSharedAtJoin, (hi - lo) / 4);
-  for (const auto& [a, b] : used) {
-    if (std::min(hi, b) - std::max(lo, a) + 1 > allowed) return false;
+  for (int k = head; k >= 0; k = ranges_[k].next) {
+    if (std::min(hi, ranges_[k].hi) - std::max(lo, ranges_[k].lo) + 1 > allowed) return false;
   }
+  return true;
+}
+
+bool RowLedger::Take(int left, int right, int lo, int hi) {
+  if (!Free(left_head_[left], lo, hi) || !Free(right_head_[right], lo, hi)) return false;
+  ranges_.push_back({lo, hi, left_head_[left]});
+  left_head_[left] = static_cast<int>(ranges_.size()) - 1;
+  ranges_.push_back({lo, hi, right_head_[right]});
+  right_head_[right] = static_cast<int>(ranges_.size()) - 1;
   return true;
 }
 
@@ -180,17 +192,11 @@ std::vector<SegmentPair> SupportPlanePairs(std::span<const SegmentSummary> left,
     }
     return a.candidate < b.candidate;
   });
-  std::vector<std::vector<std::pair<int, int>>> left_rows(left.size()), right_rows(right.size());
-  auto free = [](const std::vector<std::pair<int, int>>& used, int lo, int hi) {
-    return RowsFree(used, lo, hi);
-  };
+  RowLedger ledger(left.size(), right.size());
   std::vector<SegmentPair> pairs;
   for (const OnPlane& o : found) {
     const SegmentPair& c = candidates[o.candidate];
-    if (!free(left_rows[c.left], o.lo, o.hi) || !free(right_rows[c.right], o.lo, o.hi)) continue;
-    left_rows[c.left].push_back({o.lo, o.hi});
-    right_rows[c.right].push_back({o.lo, o.hi});
-    pairs.push_back(c);
+    if (ledger.Take(c.left, c.right, o.lo, o.hi)) pairs.push_back(c);
   }
   return pairs;
 }

@@ -49,12 +49,31 @@ std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
 std::vector<SegmentPair> AssignByComponents(std::span<const SegmentPair> candidates,
                                             double no_match_gate, int* components);
 
-// Uniqueness::kRow: whether rows lo..hi of a segment are free of the row ranges `used` by its
-// pairs so far. Two pieces of one broken stripe may share the row where they meet (linking
-// leaves the gap row to both), so an overlap of up to kRowsSharedAtJoin rows, and at most a
-// quarter of lo..hi, is allowed.
+// Uniqueness::kRow: the row ranges each left and each right segment has given to pairs so far.
+// Rows lo..hi of a segment are free when no earlier range overlaps them by more than
+// kRowsSharedAtJoin rows or a quarter of lo..hi: two pieces of one broken stripe may share the
+// row where they meet (linking leaves the gap row to both). The ranges of all segments live in
+// one list, each segment's linked from its latest, so that taking pairs allocates nothing per
+// segment.
 inline constexpr int kRowsSharedAtJoin = 2;
-bool RowsFree(std::span<const std::pair<int, int>> used, int lo, int hi);
+class RowLedger {
+ public:
+  RowLedger(std::size_t left_segments, std::size_t right_segments);
+  // Gives rows lo..hi of both segments to their pair if they are free in both; returns whether
+  // it did.
+  bool Take(int left, int right, int lo, int hi);
+
+ private:
+  struct Range {
+    int lo;
+    int hi;
+    int next;  // the segment's previous range, -1 at its first
+  };
+  bool Free(int head, int lo, int hi) const;
+
+  std::vector<int> left_head_, right_head_;  // each segment's latest range, -1 for none
+  std::vector<Range> ranges_;
+};
 
 // The support-plane stage (MatchOptions::support): the candidates that follow the plane, taken
 // by most rows on it with at most one partner per segment on each row.

@@ -218,10 +218,12 @@ std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
   for (std::size_t i = 0; i < live.size(); ++i) {
     root[i] = Find(parent, candidates[live[i].candidate].left);
   }
+  // A stable counting sort by component root (roots are segment numbers below S + T).
+  std::vector<int> start(parent.size() + 1, 0);
+  for (const int r : root) ++start[r + 1];
+  for (std::size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
   std::vector<int> order(live.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return root[a] < root[b] || (root[a] == root[b] && a < b); });
+  for (std::size_t i = 0; i < live.size(); ++i) order[start[root[i]]++] = static_cast<int>(i);
   std::vector<Live> grouped;
   grouped.reserve(live.size());
   for (const int i : order) grouped.push_back(live[i]);
@@ -261,18 +263,12 @@ std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
   } else {
     // The rows each segment has given to a pair so far: a pair is taken only if its shared rows
     // are still free in both of its segments.
-    std::vector<std::vector<std::pair<int, int>>> left_rows(left.size()), right_rows(right.size());
-    auto free = [](const std::vector<std::pair<int, int>>& used, int lo, int hi) {
-      return RowsFree(used, lo, hi);
-    };
+    RowLedger ledger(left.size(), right.size());
     for (const int k : voted) {
       const SegmentPair& c = candidates[k];
       const int lo = std::max(left[c.left].y_first, right[c.right].y_first);
       const int hi = std::min(left[c.left].y_last, right[c.right].y_last);
-      if (!free(left_rows[c.left], lo, hi) || !free(right_rows[c.right], lo, hi)) continue;
-      left_rows[c.left].push_back({lo, hi});
-      right_rows[c.right].push_back({lo, hi});
-      pairs.push_back(c);
+      if (ledger.Take(c.left, c.right, lo, hi)) pairs.push_back(c);
     }
   }
   return SortedByLeft(std::move(pairs));
