@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -90,7 +91,10 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
   std::vector<std::int64_t> cell_index;  // each cell's dense index or packed key
   begin.reserve(n);
   cell_index.reserve(n);  // each cell's dense index or packed key
-  std::vector<int> dense;
+  // Dense path: which cells of the box hold points (one bit each, small enough to stay in the
+  // first-level cache), and for those only, the cell number (the rest is never read).
+  std::vector<std::uint64_t> occupied;
+  std::unique_ptr<int[]> dense;
   if (use_dense) {
     // Points sorted by dense index with two passes of a stable 11-bit radix sort (the index
     // has at most 21 bits), so that points keep their order within a cell.
@@ -106,11 +110,13 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
       buffer.swap(sorted);
     }
     sorted.swap(buffer);
-    dense.assign(static_cast<std::size_t>(volume), -1);
+    occupied.assign(static_cast<std::size_t>(volume + 63) / 64, 0);
+    dense.reset(new int[static_cast<std::size_t>(volume)]);
     for (int k = 0; k < n; ++k) {
       const std::uint32_t v = index[sorted[k]];
       if (k == 0 || v != index[sorted[k - 1]]) {
         dense[v] = static_cast<int>(begin.size());
+        occupied[v >> 6] |= std::uint64_t{1} << (v & 63);
         begin.push_back(k);
         cell_index.push_back(v);
       }
@@ -152,20 +158,35 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
     }
     return false;
   };
+  // The occupied neighbour cells of a cell, listed without a branch per offset.
+  std::vector<int> neighbours(offsets.size());
+  auto list_neighbours = [&](int c) {
+    int count = 0;
+    if (use_dense) {
+      for (std::size_t k = 0; k < offsets.size(); ++k) {
+        const std::int64_t v = cell_index[c] + linear[k];
+        neighbours[count] = static_cast<int>(v);
+        count += static_cast<int>((occupied[v >> 6] >> (v & 63)) & 1);
+      }
+      for (int k = 0; k < count; ++k) neighbours[k] = dense[neighbours[k]];
+      return count;
+    }
+    for (const Eigen::Vector3i& offset : offsets) {
+      const Eigen::Vector3i g = at[sorted[begin[c]]] + offset;
+      const std::int64_t key = CellKey(g.x(), g.y(), g.z());
+      const auto it = std::lower_bound(cell_index.begin(), cell_index.end(), key);
+      if (it != cell_index.end() && *it == key) {
+        neighbours[count++] = static_cast<int>(it - cell_index.begin());
+      }
+    }
+    return count;
+  };
   for (int c = 0; c < cells; ++c) {
     int root = sets.Find(c);
-    for (std::size_t k = 0; k < offsets.size(); ++k) {
-      int other;
-      if (use_dense) {
-        other = dense[cell_index[c] + linear[k]];
-      } else {
-        const Eigen::Vector3i g = at[sorted[begin[c]]] + offsets[k];
-        const std::int64_t key = CellKey(g.x(), g.y(), g.z());
-        const auto it = std::lower_bound(cell_index.begin(), cell_index.end(), key);
-        other =
-            it != cell_index.end() && *it == key ? static_cast<int>(it - cell_index.begin()) : -1;
-      }
-      if (other < 0 || sets.Find(other) == root) continue;
+    const int count = list_neighbours(c);
+    for (int k = 0; k < count; ++k) {
+      const int other = neighbours[k];
+      if (sets.Find(other) == root) continue;
       if (near(c, other)) {
         sets.Join(c, other);
         root = sets.Find(c);
