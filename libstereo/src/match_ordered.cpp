@@ -127,14 +127,22 @@ class BandVoter {
 
  private:
   // Ranks 1..n, by x on row y (ties: lower index), of the distinct segments in `ids`, which
-  // holds each segment once.
-  static int Rank(std::span<const SegmentSummary> segments, std::vector<int>& ids, int y,
-                  std::vector<int>& rank_of) {
-    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
-      const float xa = segments[a].XAt(y), xb = segments[b].XAt(y);
-      return xa < xb || (xa == xb && a < b);
-    });
-    for (std::size_t k = 0; k < ids.size(); ++k) rank_of[ids[k]] = static_cast<int>(k) + 1;
+  // holds each segment once. An insertion sort of (x, id) keys: a band holds a few segments, and
+  // the keys spare the comparisons a load from each segment's rows.
+  int Rank(std::span<const SegmentSummary> segments, std::vector<int>& ids, int y,
+           std::vector<int>& rank_of) {
+    keys_.clear();
+    for (const int id : ids) {
+      const std::pair<float, int> key{segments[id].XAt(y), id};
+      std::size_t k = keys_.size();
+      keys_.push_back(key);
+      for (; k > 0 && key < keys_[k - 1]; --k) keys_[k] = keys_[k - 1];
+      keys_[k] = key;
+    }
+    for (std::size_t k = 0; k < keys_.size(); ++k) {
+      ids[k] = keys_[k].second;
+      rank_of[keys_[k].second] = static_cast<int>(k) + 1;
+    }
     return static_cast<int>(ids.size());
   }
 
@@ -166,8 +174,13 @@ class BandVoter {
       std::size_t end = begin + 1;
       const int rank = rank_left_[candidates_[band_[begin]].left];
       while (end < band_.size() && rank_left_[candidates_[band_[end]].left] == rank) ++end;
-      std::sort(band_.begin() + begin, band_.begin() + end,
-                [&](int a, int c) { return right_rank(a) > right_rank(c); });
+      // Decreasing right rank (an insertion sort: a left segment has a few candidates).
+      for (std::size_t i = begin + 1; i < end; ++i) {
+        const int item = band_[i], rank_of_item = right_rank(item);
+        std::size_t k = i;
+        for (; k > begin && right_rank(band_[k - 1]) < rank_of_item; --k) band_[k] = band_[k - 1];
+        band_[k] = item;
+      }
       begin = end;
     }
     best_.Reset(right_count);
@@ -190,6 +203,7 @@ class BandVoter {
   int stamp_ = 0;
   std::vector<int> cuts_, starts_, band_, left_ids_, right_ids_, bucket_;
   std::vector<Live> by_lo_, active_;
+  std::vector<std::pair<float, int>> keys_;
   PrefixBest best_;
 };
 
