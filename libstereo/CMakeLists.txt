@@ -43,3 +43,13 @@ target_include_directories(stereo_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(stereo_calib PUBLIC stereo::stereo opencv_core
   PRIVATE Ceres::ceres opencv_calib3d opencv_imgproc)
 hmi_project_target(stereo_calib)
+
+# Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment (its Memory.h tests
+# __SANITIZE_ADDRESS__) and allocates with its own offset scheme, while Debian's prebuilt
+# libceres.a allocates with plain malloc: an Eigen template instantiated on both sides then frees
+# the other side's memory the wrong way (ASan: "attempting free on address which was not
+# malloc()-ed" in BDCSVD). ASan's allocator returns 16-byte aligned blocks on x86-64, so every
+# translation unit of the project is told so and agrees with Ceres.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  target_compile_definitions(stereo PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
