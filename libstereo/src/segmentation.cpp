@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -72,7 +73,12 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
   Eigen::Vector3i lo = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
   Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
   for (int i = 0; i < n; ++i) {
-    at[i] = (points[i] / side).array().floor().cast<int>();
+    // floor(p / side) without a call per coordinate: |p / side| < 2^20 (Validate).
+    for (int k = 0; k < 3; ++k) {
+      const double v = points[i][k] / side;
+      const int truncated = static_cast<int>(v);
+      at[i][k] = truncated - (v < truncated ? 1 : 0);
+    }
     lo = lo.cwiseMin(at[i]);
     hi = hi.cwiseMax(at[i]);
   }
@@ -110,7 +116,7 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
       buffer.swap(sorted);
     }
     sorted.swap(buffer);
-    occupied.assign(static_cast<std::size_t>(volume + 63) / 64, 0);
+    occupied.assign(static_cast<std::size_t>(volume + 63) / 64 + 1, 0);  // + 1: a run's 2nd word
     dense.reset(new int[static_cast<std::size_t>(volume)]);
     for (int k = 0; k < n; ++k) {
       const std::uint32_t v = index[sorted[k]];
@@ -145,9 +151,20 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
     }
   }
   const std::vector<Eigen::Vector3i> offsets = NeighbourOffsets(side, r2);
-  std::vector<std::int64_t> linear;  // the offsets as steps in the dense index
-  for (const Eigen::Vector3i& o : offsets) {
-    linear.push_back((std::int64_t{o.x()} * dims.y() + o.y()) * dims.z() + o.z());
+  // The offsets as runs along z (the dense index's fastest axis): for each (dx, dy), the step
+  // to its lowest dz and how many consecutive dz follow (at most 5), in the offsets' order.
+  struct Run {
+    std::int64_t step;
+    int length;
+  };
+  std::vector<Run> runs;
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const Eigen::Vector3i& o = offsets[k];
+    if (k > 0 && o.x() == offsets[k - 1].x() && o.y() == offsets[k - 1].y()) {
+      ++runs.back().length;
+    } else {
+      runs.push_back({(std::int64_t{o.x()} * dims.y() + o.y()) * dims.z() + o.z(), 1});
+    }
   }
   auto near = [&](int c, int other) {
     for (int a = begin[c]; a < begin[c + 1]; ++a) {
@@ -163,12 +180,16 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
   auto list_neighbours = [&](int c) {
     int count = 0;
     if (use_dense) {
-      for (std::size_t k = 0; k < offsets.size(); ++k) {
-        const std::int64_t v = cell_index[c] + linear[k];
-        neighbours[count] = static_cast<int>(v);
-        count += static_cast<int>((occupied[v >> 6] >> (v & 63)) & 1);
+      for (const Run& run : runs) {
+        // The run's occupancy bits, read from the (one or two) words that hold them.
+        const std::int64_t v = cell_index[c] + run.step;
+        const int shift = static_cast<int>(v & 63);
+        std::uint64_t bits = occupied[v >> 6] >> shift;
+        if (shift > 64 - run.length) bits |= occupied[(v >> 6) + 1] << (64 - shift);
+        for (bits &= (std::uint64_t{1} << run.length) - 1; bits != 0; bits &= bits - 1) {
+          neighbours[count++] = dense[v + std::countr_zero(bits)];
+        }
       }
-      for (int k = 0; k < count; ++k) neighbours[k] = dense[neighbours[k]];
       return count;
     }
     for (const Eigen::Vector3i& offset : offsets) {
@@ -222,11 +243,21 @@ std::vector<cv::Point2f> HullCandidates(const std::vector<cv::Point2f>& points) 
   }
   while (octagon.size() > 1 && octagon.back() == octagon.front()) octagon.pop_back();
   if (octagon.size() < 3) return points;
+  // Edge k runs from a_k by (dx_k, dy_k); q is strictly inside when it is left of every edge.
+  struct Edge {
+    double ax, ay, dx, dy;
+  };
+  std::array<Edge, 8> edges{};
+  const std::size_t sides = octagon.size();
+  for (std::size_t k = 0; k < sides; ++k) {
+    const cv::Point2d& a = octagon[k];
+    const cv::Point2d& b = octagon[(k + 1) % sides];
+    edges[k] = {a.x, a.y, b.x - a.x, b.y - a.y};
+  }
   auto strictly_inside = [&](const cv::Point2f& q) {
-    for (std::size_t k = 0; k < octagon.size(); ++k) {
-      const cv::Point2d& a = octagon[k];
-      const cv::Point2d& b = octagon[(k + 1) % octagon.size()];
-      if ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x) <= 0.0) return false;
+    for (std::size_t k = 0; k < sides; ++k) {
+      const Edge& e = edges[k];
+      if (e.dx * (q.y - e.ay) - e.dy * (q.x - e.ax) <= 0.0) return false;
     }
     return true;
   };
@@ -246,6 +277,10 @@ Expected<void> SegmentationOptions::Validate() const {
   if (!(cluster_radius_m > 0.0 && cluster_radius_m < 1.0))
     return Unexpected("cluster_radius_m must be in (0, 1) metres");
   if (!(max_range_m > 0.0)) return Unexpected("max_range_m must be > 0");
+  // Grid cells (side cluster_radius_m / sqrt(3)) are numbered in 21 bits per axis.
+  if (!(max_range_m * std::sqrt(3.0) / cluster_radius_m < (1 << 20))) {
+    return Unexpected("max_range_m must be less than 2^20 grid cells (cluster_radius_m / sqrt(3))");
+  }
   if (min_points < 1) return Unexpected("min_points must be at least 1");
   return {};
 }
@@ -290,21 +325,29 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   out.labels.assign(flat, -1);
   const int n = static_cast<int>(points.size());
   const std::vector<int> root = Cluster(points, previous, options.cluster_radius_m);
-  // Members of each cluster, by representative (a cell number below n), in point order.
-  std::vector<std::vector<int>> clusters(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) clusters[root[i]].push_back(i);
-  std::vector<std::vector<int>> kept;
-  for (std::vector<int>& members : clusters) {
-    if (static_cast<int>(members.size()) >= options.min_points) kept.push_back(std::move(members));
+  // Members of each cluster, by representative (a cell number below n), in point order: a
+  // counting sort into one list.
+  std::vector<int> first(static_cast<std::size_t>(n) + 1, 0);
+  for (int i = 0; i < n; ++i) ++first[root[i] + 1];
+  for (int c = 0; c < n; ++c) first[c + 1] += first[c];
+  std::vector<int> member(n), fill(first.begin(), first.end() - 1);
+  for (int i = 0; i < n; ++i) member[fill[root[i]]++] = i;
+  std::vector<std::span<const int>> kept;
+  for (int c = 0; c < n; ++c) {
+    if (first[c + 1] - first[c] >= options.min_points) {
+      kept.emplace_back(member.data() + first[c],
+                        static_cast<std::size_t>(first[c + 1] - first[c]));
+    }
   }
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {
     return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
   });
-  for (const std::vector<int>& members : kept) {
+  for (const std::span<const int> members : kept) {
     Blob blob;
     blob.id = static_cast<int>(out.blobs.size());
     blob.points = static_cast<int>(members.size());
     std::vector<cv::Point2f> footprint;
+    footprint.reserve(members.size());
     double top = options.table_z;
     for (const int i : members) {
       footprint.emplace_back(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()));
