@@ -117,33 +117,61 @@ BENCHMARK(BM_PerceptionFrame)
     ->Arg(static_cast<int>(stereo::Matcher::kOrdered))
     ->Unit(benchmark::kMicrosecond);
 
-// The stages after extraction, one at a time, on the frame's own segments (pipeline defaults).
-void BM_FrameStage(benchmark::State& state) {
-  const stereo::Scene& s = Pair();
-  static const auto stripes = stereo::ExtractScene(s);
-  stereo::PerceptionOptions options;
-  const auto frame = stereo::RecoverScene(s, *stripes, options);
+// The stages after extraction, one at a time (pipeline defaults), on the segments of eight
+// different scenes in turn: run again and again on one input, the branch predictor learns that
+// input and a stage looks up to three times faster than it is inside a frame.
+struct StageInput {
+  stereo::Scene scene;
+  stereo::SceneStripes stripes;
+  stereo::Perception frame;
   std::vector<stereo::SegmentPairIndex> pairs;
-  for (const auto& p : frame->matched.pairs) pairs.push_back({p.left, p.right});
-  stereo::SegmentationOptions seg = options.segmentation;
-  seg.table_z = s.table_z;
+};
+
+const std::vector<StageInput>& StageInputs() {
+  static const std::vector<StageInput> inputs = [] {
+    std::vector<StageInput> out;
+    synth::RandomSceneOptions random;
+    random.min_objects = random.max_objects = 5;
+    random.laser_targets = 0;
+    for (int seed = 900; seed < 908; ++seed) {
+      StageInput in;
+      in.scene = synth::RenderScene(synth::MakeRandomScene(seed, random), {}).scene;
+      in.stripes = *stereo::ExtractScene(in.scene);
+      in.frame = *stereo::RecoverScene(in.scene, in.stripes, stereo::PerceptionOptions{});
+      for (const auto& p : in.frame.matched.pairs) in.pairs.push_back({p.left, p.right});
+      out.push_back(std::move(in));
+    }
+    return out;
+  }();
+  return inputs;
+}
+
+void BM_FrameStage(benchmark::State& state) {
+  const std::vector<StageInput>& inputs = StageInputs();
+  stereo::PerceptionOptions options;
   const int stage = static_cast<int>(state.range(0));
+  std::size_t next = 0, points = 0;
   for (auto _ : state) {
+    const StageInput& in = inputs[next++ % inputs.size()];
     if (stage == 0) {
-      auto m = stereo::MatchSegments(stripes->left.segments, stripes->right.segments, frame->match,
-                                     options.matcher);
+      auto m = stereo::MatchSegments(in.stripes.left.segments, in.stripes.right.segments,
+                                     in.frame.match, options.matcher);
       benchmark::DoNotOptimize(m->pairs.data());
     } else if (stage == 1) {
-      auto t = stereo::TriangulatePairs(stripes->left.segments, stripes->right.segments, pairs,
-                                        s.left.P, s.right.P);
+      auto t = stereo::TriangulatePairs(in.stripes.left.segments, in.stripes.right.segments,
+                                        in.pairs, in.scene.left.P, in.scene.right.P);
       benchmark::DoNotOptimize(t.data());
     } else {
-      auto b = stereo::SegmentObjects(frame->polylines, seg);
+      stereo::SegmentationOptions seg = options.segmentation;
+      seg.table_z = in.scene.table_z;
+      auto b = stereo::SegmentObjects(in.frame.polylines, seg);
       benchmark::DoNotOptimize(b->blobs.data());
     }
+    points += in.frame.points();
   }
   state.SetLabel(stage == 0 ? "matching (ordered)" : stage == 1 ? "triangulation" : "segmentation");
-  state.counters["points"] = static_cast<double>(frame->points());
+  state.counters["points"] = static_cast<double>(points) /
+                             static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
 }
 BENCHMARK(BM_FrameStage)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
