@@ -52,13 +52,13 @@ std::vector<StripeSegment> Leftmost(const std::vector<synth::SegmentWithPoints>&
   return all;
 }
 
-// The truth segments of one rendered eight-object scene, S = T = n.
-const SegmentSets& Realistic(int n) {
-  static std::map<int, SegmentSets> cache;
-  if (auto found = cache.find(n); found != cache.end()) return found->second;
+// The truth segments of one rendered eight-object scene (seed 900 unless given), S = T = n.
+const SegmentSets& Realistic(int n, int seed = 900) {
+  static std::map<std::pair<int, int>, SegmentSets> cache;
+  if (auto found = cache.find({n, seed}); found != cache.end()) return found->second;
   synth::RandomSceneOptions scene_options;
   scene_options.min_objects = scene_options.max_objects = 8;
-  const synth::SceneSpec spec = synth::MakeRandomScene(900, scene_options);
+  const synth::SceneSpec spec = synth::MakeRandomScene(seed, scene_options);
   synth::RenderOptions options;
   options.projector.stripes = std::max(40, n / 2);
   const synth::Rig rig = synth::MakeRig(options.rig, spec.table_z);
@@ -77,7 +77,7 @@ const SegmentSets& Realistic(int n) {
   sets.volume.epipolar = stereo::EpipolarRule::kRowOverlap;
   sets.volume.disparity =
       stereo::WorkingVolumeDisparity(P_left, P_right, spec.table_z, 0.15, 1.0).value();
-  return cache.emplace(n, std::move(sets)).first->second;
+  return cache.emplace(std::pair{n, seed}, std::move(sets)).first->second;
 }
 
 StripeSegment Line(int y_first, int rows, double x0, double slope, std::mt19937& rng) {
@@ -145,6 +145,31 @@ void BM_Paper200_PaperConstraints(benchmark::State& state) {
   RunMatcher(state, Realistic(200), Realistic(200).paper, Matcher::kPaper);
 }
 BENCHMARK(BM_Paper200_PaperConstraints)->Unit(benchmark::kMicrosecond);
+
+// The same on eight scenes in turn (seeds 900..907): one input matched again and again lets the
+// branch predictor learn it, which flatters every matcher.
+void BM_Paper200_PaperConstraints_EightScenes(benchmark::State& state) {
+  std::vector<const SegmentSets*> sets;
+  for (int seed = 900; seed < 908; ++seed) sets.push_back(&Realistic(200, seed));
+  std::size_t next = 0;
+  const bool candidates_only = state.range(0) == 1;
+  double candidates = 0.0;
+  for (auto _ : state) {
+    const SegmentSets& s = *sets[next++ % sets.size()];
+    if (candidates_only) {
+      auto found = stereo::FindCandidates(s.left, s.right, s.paper);
+      candidates += static_cast<double>(found->pairs.size());
+      benchmark::DoNotOptimize(found);
+    } else {
+      auto result = stereo::MatchSegments(s.left, s.right, s.paper, Matcher::kPaper);
+      candidates += static_cast<double>(result->counts.candidates);
+      benchmark::DoNotOptimize(result);
+    }
+  }
+  state.SetLabel(candidates_only ? "candidates only" : "whole matcher");
+  state.counters["candidates"] = candidates / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_Paper200_PaperConstraints_EightScenes)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_Paper200_WorkingVolume(benchmark::State& state) {
   RunMatcher(state, Realistic(200), Realistic(200).volume, Matcher::kPaper);
