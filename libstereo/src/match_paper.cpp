@@ -31,12 +31,26 @@ std::vector<SegmentPair> AdjustToOneToOne(std::span<const SegmentPair> candidate
   }
 
   // Each left segment's candidates by increasing penalty (ties: lower right index), as one array.
+  // Candidates usually come grouped by left segment (FindCandidates' order), each group a few
+  // entries: then an insertion sort within each group; otherwise a full sort.
   std::vector<SegmentPair> list(candidates.begin(), candidates.end());
-  std::sort(list.begin(), list.end(), [](const SegmentPair& x, const SegmentPair& y) {
+  auto before = [](const SegmentPair& x, const SegmentPair& y) {
     if (x.left != y.left) return x.left < y.left;
     if (x.penalty != y.penalty) return x.penalty < y.penalty;
     return x.right < y.right;
-  });
+  };
+  const bool grouped = std::is_sorted(list.begin(), list.end(),
+                                      [](const auto& x, const auto& y) { return x.left < y.left; });
+  if (grouped) {
+    for (std::size_t i = 1; i < list.size(); ++i) {
+      const SegmentPair item = list[i];
+      std::size_t k = i;
+      for (; k > 0 && before(item, list[k - 1]); --k) list[k] = list[k - 1];
+      list[k] = item;
+    }
+  } else {
+    std::sort(list.begin(), list.end(), before);
+  }
   std::vector<int> end(S, 0);   // one past each left segment's last entry in `list`
   std::vector<int> next(S, 0);  // each left segment's current proposal in `list`
   for (int k = static_cast<int>(list.size()) - 1; k >= 0; --k) next[list[k].left] = k;
@@ -81,11 +95,16 @@ std::vector<SegmentPair> AdjustToOneToOne(std::span<const SegmentPair> candidate
     }
   }
 
-  std::vector<SegmentPair> pairs;
+  // The held entries in `list` order: by left segment (each holds at most one), as promised.
+  std::vector<char> held(list.size(), 0);
   for (int t = 0; t < T; ++t) {
-    if (holder[t] >= 0) pairs.push_back(list[holder[t]]);
+    if (holder[t] >= 0) held[holder[t]] = 1;
   }
-  return match_internal::SortedByLeft(std::move(pairs));
+  std::vector<SegmentPair> pairs;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    if (held[k]) pairs.push_back(list[k]);
+  }
+  return pairs;
 }
 
 }  // namespace stereo
