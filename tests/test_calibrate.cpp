@@ -8,6 +8,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <tuple>
 
 #include "calibrate_fixtures.hpp"
 #include "stereo/calibrate.hpp"
@@ -249,6 +251,103 @@ TEST(CalibrateOpenCvSample, RejectionNamesViewTwoAsTheWorstView) {
   EXPECT_TRUE(inliers->views[1].rejected);
 }
 
+// Whether a corner's residual (x or y) exceeds the threshold: the Hampel rule, restated here.
+bool BeyondThreshold(const Eigen::Vector2d& residual, double threshold_px) {
+  return std::max(std::abs(residual.x()), std::abs(residual.y())) > threshold_px;
+}
+
+// At a settled corner rejection, the corners left out are exactly those whose residual at the
+// final solution exceeds the reported threshold, and the counts add up.
+void ExpectRejectionSettledAndConsistent(const Calibration& c) {
+  EXPECT_TRUE(c.rejection_settled);
+  EXPECT_GT(c.corner_threshold_px, 0.0);
+  int rejected = 0;
+  for (const stereo::ViewFit& f : c.views) {
+    if (f.rejected) continue;
+    for (int side = 0; side < (c.stereo ? 2 : 1); ++side) {
+      const auto& residuals = side ? f.residual_right : f.residual_left;
+      const auto& outlier = side ? f.outlier_right : f.outlier_left;
+      int count = 0;
+      for (std::size_t i = 0; i < residuals.size(); ++i) {
+        const bool out = !outlier.empty() && outlier[i];
+        EXPECT_EQ(out, BeyondThreshold(residuals[i], c.corner_threshold_px))
+            << f.name << " side " << side << " corner " << i;
+        count += out;
+      }
+      EXPECT_EQ(count, side ? f.corners_rejected_right : f.corners_rejected_left) << f.name;
+      rejected += count;
+    }
+  }
+  EXPECT_EQ(rejected, c.corners_rejected);
+}
+
+TEST(CalibrateOpenCvSample, CornerRejectionMeetsTheEpipolarGoal) {
+  // Issue 4's goal, "with outlier rejection on, epipolar error <= 0.247 px" (mrcal's figure, over
+  // its inliers), with the same five-parameter model: corners rejected by the Hampel identifier
+  // at k = 3 (a rule fixed in advance, not fitted to the figure) give an epipolar error over the
+  // corner pairs kept of at most 0.247 px, an inlier RMS comparable to mrcal's 0.184 / 0.185 px
+  // (within 10 %), and view 02 loses the most corners. With whole-view rejection at 3x the median
+  // as well (view 02 goes), the epipolar error over every corner of the kept views meets the goal
+  // too. The figures are printed for the record.
+  const auto& views = SampleViews();
+  ASSERT_EQ(views.size(), 13u);
+  const auto all = stereo::CalibrateStereo(views, kSampleSize, kSampleBoard, {});
+  ASSERT_TRUE(all.has_value()) << all.error().message;
+  EXPECT_EQ(all->corners_rejected, 0);
+  EXPECT_NEAR(all->epipolar_error_inliers_px, all->epipolar_error_px, 1e-12);
+  EXPECT_NEAR(all->rms_inliers_px, all->rms_px, 1e-12);
+
+  CalibrationOptions options;
+  options.corner_reject_k = 3.0;
+  const auto c = stereo::CalibrateStereo(views, kSampleSize, kSampleBoard, options);
+  ASSERT_TRUE(c.has_value()) << c.error().message;
+  std::printf(
+      "corner rejection (k = 3): %d of %d corners rejected in %d solves (sigma %.4f px, threshold "
+      "%.4f px); epipolar error %.4f px over the pairs kept, %.4f px over all corners (no "
+      "rejection: %.4f px); RMS %.4f px over the inliers (left %.4f, right %.4f), %.4f px over "
+      "all corners\n",
+      c->corners_rejected, c->corners_used, c->rejection_rounds, c->corner_sigma_px,
+      c->corner_threshold_px, c->epipolar_error_inliers_px, c->epipolar_error_px,
+      all->epipolar_error_px, c->rms_inliers_px, c->left.rms_inliers_px, c->right.rms_inliers_px,
+      c->rms_px);
+  const stereo::ViewFit* most = &c->views[0];
+  for (const stereo::ViewFit& f : c->views) {
+    std::printf("  %s: %d left, %d right\n", f.name.c_str(), f.corners_rejected_left,
+                f.corners_rejected_right);
+    if (f.corners_rejected_left + f.corners_rejected_right >
+        most->corners_rejected_left + most->corners_rejected_right) {
+      most = &f;
+    }
+  }
+  ExpectRejectionSettledAndConsistent(*c);
+  EXPECT_TRUE(c->rejected.empty());
+  EXPECT_EQ(c->corners_used, 1404);
+  EXPECT_GT(c->corners_rejected, 0);
+  EXPECT_LT(c->corners_rejected, 0.05 * c->corners_used);  // outliers, not the data
+  EXPECT_EQ(most->name, "left02.jpg");
+  EXPECT_LE(c->epipolar_error_inliers_px, 0.247);
+  EXPECT_LT(c->epipolar_error_px, all->epipolar_error_px);
+  EXPECT_LT(c->left.rms_inliers_px, 1.1 * 0.184);
+  EXPECT_LT(c->right.rms_inliers_px, 1.1 * 0.185);
+  EXPECT_NEAR(ProjectedRms(*c, views), c->rms_px, 1e-6);
+
+  options.reject_factor = 3.0;
+  const auto both = stereo::CalibrateStereo(views, kSampleSize, kSampleBoard, options);
+  ASSERT_TRUE(both.has_value()) << both.error().message;
+  std::printf(
+      "corner rejection (k = 3) and view rejection (3x the median): views rejected %zu (%s), %d "
+      "of %d corners rejected; epipolar error %.4f px over all corners of the kept views, %.4f px "
+      "over the pairs kept; RMS %.4f px over the inliers, %.4f px over all corners\n",
+      both->rejected.size(), both->rejected.empty() ? "" : both->rejected[0].c_str(),
+      both->corners_rejected, both->corners_used, both->epipolar_error_px,
+      both->epipolar_error_inliers_px, both->rms_inliers_px, both->rms_px);
+  ExpectRejectionSettledAndConsistent(*both);
+  ASSERT_EQ(both->rejected, std::vector<std::string>{"left02.jpg"});
+  EXPECT_EQ(both->corners_used, 1296);
+  EXPECT_LE(both->epipolar_error_px, 0.247);
+  EXPECT_LE(both->epipolar_error_inliers_px, 0.247);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Rendered views through known cameras.
 
@@ -358,6 +457,67 @@ TEST(CalibrateSynthetic, AViewWithBadCornersIsRejectedByName) {
   ASSERT_TRUE(kept.has_value());
   EXPECT_NEAR(c->rms_px, std::sqrt(2.0) * 0.2, 0.02);
   EXPECT_GT(kept->rms_px, 0.5);
+}
+
+TEST(CalibrateSynthetic, CornerRejectionFindsTheDisplacedCornersAndFewOthers) {
+  // 0.2 px noise, 12 views, and 24 corners (in either camera) displaced by 2 px (10 sigma): at
+  // k = 3 every displaced corner is rejected, the robust sigma is the noise's (within 10 %), few
+  // good corners go (Gaussian inliers lose 0.54 %; allowed: 1.5 %), the inliers' RMS is the good
+  // corners' and the intrinsics come back within 3 sigma. One camera alone: the same.
+  SyntheticRig rig;
+  auto views = rig.Render(12, 0.2, 21);
+  std::mt19937 random(8);
+  std::uniform_int_distribution<int> pick_view(0, 11), pick_corner(0, 53), pick_side(0, 1);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  std::set<std::tuple<int, int, int>> displaced;  // view, side, corner
+  while (displaced.size() < 24) {
+    const auto key = std::make_tuple(pick_view(random), pick_side(random), pick_corner(random));
+    if (!displaced.insert(key).second) continue;
+    const auto [v, side, i] = key;
+    cv::Point2f& p = side ? views[v].right[i] : views[v].left[i];
+    const double a = angle(random);
+    p += cv::Point2f(static_cast<float>(2.0 * std::cos(a)), static_cast<float>(2.0 * std::sin(a)));
+  }
+  CalibrationOptions options;
+  options.corner_reject_k = 3.0;
+  for (const bool stereo_rig : {true, false}) {
+    std::vector<BoardView> input = views;
+    std::size_t planted = displaced.size();
+    if (!stereo_rig) {
+      for (BoardView& v : input) v.right.clear();
+      planted = std::count_if(displaced.begin(), displaced.end(),
+                              [](const auto& key) { return std::get<1>(key) == 0; });
+    }
+    const auto c = stereo_rig ? stereo::CalibrateStereo(input, rig.size, rig.board, options)
+                              : stereo::CalibrateCamera(input, rig.size, rig.board, options);
+    ASSERT_TRUE(c.has_value()) << c.error().message;
+    ExpectRejectionSettledAndConsistent(*c);
+    int found = 0;
+    for (const auto& [v, side, i] : displaced) {
+      if (side == 1 && !stereo_rig) continue;
+      const auto& outlier = side ? c->views[v].outlier_right : c->views[v].outlier_left;
+      const bool rejected = !outlier.empty() && outlier[i];
+      EXPECT_TRUE(rejected) << "view " << v << " side " << side << " corner " << i;
+      found += rejected;
+    }
+    const int others = c->corners_rejected - found;
+    std::printf(
+        "synthetic corner rejection (%s): %d of %zu displaced corners and %d of %zu good ones "
+        "rejected; sigma %.4f px, inliers RMS %.4f px, all corners %.4f px\n",
+        stereo_rig ? "stereo" : "one camera", found, planted, others, c->corners_used - planted,
+        c->corner_sigma_px, c->rms_inliers_px, c->rms_px);
+    EXPECT_NEAR(c->corner_sigma_px, 0.2, 0.02);
+    EXPECT_LE(others, 0.015 * (c->corners_used - planted));
+    EXPECT_NEAR(c->rms_inliers_px, std::sqrt(2.0) * 0.2, 0.02);
+    const double truth[] = {rig.K_left(0, 0), rig.K_left(1, 1), rig.K_left(0, 2), rig.K_left(1, 2)};
+    const double got[] = {c->left.K(0, 0), c->left.K(1, 1), c->left.K(0, 2), c->left.K(1, 2)};
+    for (int k = 0; k < 4; ++k) EXPECT_LT(std::abs(got[k] - truth[k]), 3.0 * c->left.sigma[k]);
+  }
+  CalibrationOptions bad;
+  bad.corner_reject_k = 0.8;
+  EXPECT_FALSE(bad.Validate().has_value());
+  bad.corner_reject_k = std::nan("");
+  EXPECT_FALSE(bad.Validate().has_value());
 }
 
 TEST(CalibrateSynthetic, OneCameraAndTheRationalModel) {

@@ -92,6 +92,43 @@ TEST(StereoCalibTool, CalibratesOpenCvsSampleIntoEveryFormat) {
   EXPECT_TRUE(Contains(run.out, "rejected: left02.jpg"));
 }
 
+TEST(StereoCalibTool, CornerRejectionIsReportedPerViewInTheJsonAndTheSummary) {
+  // --reject-corners 3: the JSON counts the corners rejected, in all and per view and camera
+  // (with their indices), keeps every DATASET.md key, and adds the inlier figures; the summary
+  // names the count and the views that lost corners.
+  const fs::path sample = OpenCvSampleFolder();
+  ASSERT_FALSE(sample.empty());
+  TempFolder tmp;
+  const ToolRun run = Calib(SampleGlobs(sample) + " --reject-corners 3 --quiet --json '" +
+                                (tmp / "c.json").string() + "'",
+                            tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto json = nlohmann::json::parse(*stereo::ReadTextFile(tmp / "c.json"));
+  for (const char* key : {"rms", "epipolar_error", "left", "right", "R", "T", "P_left", "P_right",
+                          "views_used", "views_rejected", "epipolar_error_inliers", "rms_inliers",
+                          "corners_rejected", "corners_used", "corner_rejection"}) {
+    EXPECT_TRUE(json.contains(key)) << key;
+  }
+  EXPECT_EQ(json["corners_used"].get<int>(), 1404);
+  const int rejected = json["corners_rejected"].get<int>();
+  EXPECT_GT(rejected, 0);
+  EXPECT_EQ(json["settings"]["reject_corners"].get<double>(), 3.0);
+  EXPECT_TRUE(json["corner_rejection"]["settled"].get<bool>());
+  EXPECT_LE(json["epipolar_error_inliers"].get<double>(), 0.247);
+  int sum = 0;
+  for (const auto& view : json["views"]) {
+    const int l = view["corners_rejected_left"].get<int>();
+    const int r = view["corners_rejected_right"].get<int>();
+    EXPECT_EQ(view["corners_rejected"].get<int>(), l + r);
+    EXPECT_EQ(static_cast<int>(view["outliers_left"].size()), l);
+    EXPECT_EQ(static_cast<int>(view["outliers_right"].size()), r);
+    sum += l + r;
+  }
+  EXPECT_EQ(sum, rejected);
+  EXPECT_TRUE(Contains(run.out, "corners rejected: " + std::to_string(rejected) + " of 1404"));
+  EXPECT_TRUE(Contains(run.out, "  left02.jpg: "));
+}
+
 TEST(StereoCalibTool, OneCameraMode) {
   // --images: one camera's intrinsics under "camera" and its 3x4 matrix under "P".
   const fs::path sample = OpenCvSampleFolder();
@@ -207,6 +244,8 @@ TEST(StereoCalibTool, BadArgumentsExitTwoWithOneLineAndNoOutput) {
       {left + " " + right + " --board 9x6 --square -1", "square"},
       {left + " " + right + " --board 9x6 --square abc", "--square"},
       {left + " " + right + " --board 9x6 --square 0.025 --reject 0.5", "reject factor"},
+      {left + " " + right + " --board 9x6 --square 0.025 --reject-corners 0.5",
+       "corner rejection k"},
       {left + " " + right + " --board 9x6 --square 0.025 --loss tukey", "--loss"},
       {left + " --board 9x6 --square 0.025", "--right"},
       {"--board 9x6 --square 0.025", "--images"},

@@ -1,5 +1,6 @@
 // Chessboard calibration: detection, OpenCV's closed-form seed, the joint refinement
-// (calibrate_ceres.cpp), outlier-view rejection, the figures of merit and the derived matrices.
+// (calibrate_ceres.cpp), outlier rejection (whole views, and corners by the Hampel identifier of
+// calibrate_outliers.cpp), the figures of merit and the derived matrices.
 #include "stereo/calibrate.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -86,10 +87,16 @@ Expected<void> RefineActive(Solve& s, const CalibrationOptions& options) {
   internal::RefineProblem sub = s.problem;
   sub.left.clear();
   sub.right.clear();
+  sub.left_outlier.clear();
+  sub.right_outlier.clear();
   sub.camera_from_board.clear();
   for (const int v : s.active) {
     sub.left.push_back(s.problem.left[v]);
-    if (s.problem.stereo) sub.right.push_back(s.problem.right[v]);
+    sub.left_outlier.push_back(s.problem.left_outlier[v]);
+    if (s.problem.stereo) {
+      sub.right.push_back(s.problem.right[v]);
+      sub.right_outlier.push_back(s.problem.right_outlier[v]);
+    }
     sub.camera_from_board.push_back(s.problem.camera_from_board[v]);
   }
   sub.loss = options.loss;
@@ -145,6 +152,11 @@ std::vector<ViewFit> Fits(const Solve& s) {
     fit.camera_from_board_t = Translation(s.problem.camera_from_board[v]);
     fit.residual_left = Residuals(s, static_cast<int>(v), false);
     fit.corners_left = views[v].left;
+    if (!fit.rejected) {
+      fit.outlier_left = s.problem.left_outlier[v];
+      fit.corners_rejected_left =
+          static_cast<int>(std::count(fit.outlier_left.begin(), fit.outlier_left.end(), true));
+    }
     const double n = static_cast<double>(fit.residual_left.size());
     const double left = SquaredSum(fit.residual_left);
     fit.rms_left_px = std::sqrt(left / n);
@@ -152,6 +164,11 @@ std::vector<ViewFit> Fits(const Solve& s) {
     if (s.problem.stereo) {
       fit.residual_right = Residuals(s, static_cast<int>(v), true);
       fit.corners_right = views[v].right;
+      if (!fit.rejected) {
+        fit.outlier_right = s.problem.right_outlier[v];
+        fit.corners_rejected_right =
+            static_cast<int>(std::count(fit.outlier_right.begin(), fit.outlier_right.end(), true));
+      }
       const double right = SquaredSum(fit.residual_right);
       fit.rms_right_px = std::sqrt(right / n);
       fit.rms_px = std::sqrt((left + right) / (2.0 * n));
@@ -168,6 +185,28 @@ double ActiveRms(const std::vector<ViewFit>& fits, int side) {
     if (f.rejected) continue;
     if (side != 2) sum += SquaredSum(f.residual_left), count += f.residual_left.size();
     if (side != 1) sum += SquaredSum(f.residual_right), count += f.residual_right.size();
+  }
+  return count > 0 ? std::sqrt(sum / count) : 0.0;
+}
+
+bool IsOutlier(const std::vector<bool>& outlier, std::size_t i) {
+  return !outlier.empty() && outlier[i];
+}
+
+// RMS over the corners of the active views that corner rejection kept: both cameras, or one
+// of them (`side` as ActiveRms).
+double InlierRms(const std::vector<ViewFit>& fits, int side_wanted) {
+  double sum = 0.0, count = 0.0;
+  for (const ViewFit& f : fits) {
+    if (f.rejected) continue;
+    for (int side = 0; side < 2; ++side) {
+      if (side_wanted != 0 && side_wanted != side + 1) continue;
+      const auto& residuals = side ? f.residual_right : f.residual_left;
+      const auto& outlier = side ? f.outlier_right : f.outlier_left;
+      for (std::size_t i = 0; i < residuals.size(); ++i) {
+        if (!IsOutlier(outlier, i)) sum += residuals[i].squaredNorm(), count += 1.0;
+      }
+    }
   }
   return count > 0 ? std::sqrt(sum / count) : 0.0;
 }
@@ -294,8 +333,10 @@ std::vector<double> ProjectionSigma(const Intrinsics& x, const Eigen::MatrixXd& 
 }
 
 // The stereo_calib sample's epipolar error: undistorted corners, F from the calibration, and
-// per corner pair |x_l . l_l| + |x_r . l_r| (both lines normalised), averaged over the pairs.
-double EpipolarError(const Calibration& c, const std::vector<BoardView>& views) {
+// per corner pair |x_l . l_l| + |x_r . l_r| (both lines normalised), averaged over the pairs of
+// the views used: all of them, or (`inliers_only`) those that corner rejection kept in both
+// cameras.
+double EpipolarError(const Calibration& c, const std::vector<BoardView>& views, bool inliers_only) {
   Eigen::Matrix3d Tx;
   Tx << 0, -c.T.z(), c.T.y(), c.T.z(), 0, -c.T.x(), -c.T.y(), c.T.x(), 0;
   const Eigen::Matrix3d F_eigen = c.right.K.inverse().transpose() * Tx * c.R * c.left.K.inverse();
@@ -313,6 +354,10 @@ double EpipolarError(const Calibration& c, const std::vector<BoardView>& views) 
     cv::computeCorrespondEpilines(left, 1, F, lines_in_right);
     cv::computeCorrespondEpilines(right, 2, F, lines_in_left);
     for (std::size_t i = 0; i < left.size(); ++i) {
+      if (inliers_only &&
+          (IsOutlier(c.views[v].outlier_left, i) || IsOutlier(c.views[v].outlier_right, i))) {
+        continue;
+      }
       const cv::Vec3f& a = lines_in_left[i];
       const cv::Vec3f& b = lines_in_right[i];
       sum += std::abs(left[i].x * a[0] + left[i].y * a[1] + a[2]) +
@@ -376,6 +421,89 @@ Expected<void> PlaceInWorld(Calibration& c, const std::string& world) {
   return {};
 }
 
+// The rejections a solve works with: the views in use, and per view the corners left out.
+struct Rejection {
+  std::vector<int> active;
+  std::vector<std::vector<bool>> left_outlier, right_outlier;
+};
+
+int CountTrue(const std::vector<bool>& flags) {
+  return static_cast<int>(std::count(flags.begin(), flags.end(), true));
+}
+
+int RejectedCorners(const Solve& s) {
+  int count = 0;
+  for (const int v : s.active) {
+    count += CountTrue(s.problem.left_outlier[v]);
+    if (s.problem.stereo) count += CountTrue(s.problem.right_outlier[v]);
+  }
+  return count;
+}
+
+// No flag set: stored as an empty vector, so that "no outliers" compares equal however reached.
+std::vector<bool> Compact(std::vector<bool> flags) {
+  return CountTrue(flags) > 0 ? flags : std::vector<bool>{};
+}
+
+// Corner rejection at the current solution (`fits`): the Hampel identifier over the residuals
+// of every corner of the active views, both cameras, sets next's outlier flags. Returns the test.
+internal::CornerOutliers RejectCorners(const Solve& s, const std::vector<ViewFit>& fits, double k,
+                                       Rejection& next) {
+  const bool stereo = s.problem.stereo;
+  std::vector<const std::vector<Eigen::Vector2d>*> sets;
+  for (const int v : s.active) {
+    sets.push_back(&fits[v].residual_left);
+    if (stereo) sets.push_back(&fits[v].residual_right);
+  }
+  internal::CornerOutliers test = internal::FindCornerOutliers(sets, k);
+  std::size_t set = 0;
+  for (const int v : s.active) {
+    next.left_outlier[v] = Compact(test.outlier[set++]);
+    if (stereo) next.right_outlier[v] = Compact(test.outlier[set++]);
+  }
+  return test;
+}
+
+// Once the rejected corners have settled: a view that has lost more than half its corners in a
+// camera is taken out of next.active (its pose rests on too few corners, and a view that fits
+// that badly is better judged as a whole).
+void RejectMostlyOutlierViews(const Solve& s, const std::vector<ViewFit>& fits, Rejection& next,
+                              const Progress& say) {
+  const int corners = static_cast<int>(s.problem.board.size());
+  next.active.clear();
+  for (const int v : s.active) {
+    const int worst = std::max(fits[v].corners_rejected_left, fits[v].corners_rejected_right);
+    if (2 * worst <= corners) {
+      next.active.push_back(v);
+      continue;
+    }
+    say("rejected " + fits[v].name + ": " + std::to_string(worst) + " of " +
+        std::to_string(corners) + " corners in one camera are outliers");
+    next.left_outlier[v].clear();
+    next.right_outlier[v].clear();
+  }
+}
+
+// View rejection at the current solution: a view whose RMS (both cameras, every corner)
+// exceeds `factor` x the median view RMS is taken out of next.active.
+void RejectViews(const Solve& s, const std::vector<ViewFit>& fits, double factor, Rejection& next,
+                 const Progress& say) {
+  std::vector<double> rms;
+  for (const int v : s.active) rms.push_back(fits[v].rms_px);
+  const double limit = factor * Median(rms);
+  next.active.clear();
+  for (const int v : s.active) {
+    if (fits[v].rms_px <= limit) {
+      next.active.push_back(v);
+      continue;
+    }
+    say("rejected " + fits[v].name + ": RMS " + Fixed(fits[v].rms_px) + " px > " + Fixed(limit) +
+        " px (" + Fixed(factor, 1) + " x the median)");
+    next.left_outlier[v].clear();
+    next.right_outlier[v].clear();
+  }
+}
+
 Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size size,
                                 const Chessboard& board, const CalibrationOptions& options,
                                 bool stereo, const Progress& progress) {
@@ -407,6 +535,8 @@ Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size si
     s.problem.left.push_back(ToEigen(v.left));
     if (stereo) s.problem.right.push_back(ToEigen(v.right));
   }
+  s.problem.left_outlier.resize(views.size());
+  s.problem.right_outlier.resize(views.size());
   s.active.resize(views.size());
   std::iota(s.active.begin(), s.active.end(), 0);
 
@@ -414,36 +544,50 @@ Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size si
   if (auto seeded = Seed(s, size, options); !seeded) return seeded.error();
   Calibration c;
   double rms_all = 0.0;
-  for (int round = 0;; ++round) {
+  internal::CornerOutliers corner_test;
+  for (int round = 1;; ++round) {
     if (options.refine) {
-      say("refining " + std::to_string(s.active.size()) + " views jointly (Ceres)");
+      say("refining " + std::to_string(s.active.size()) + " views jointly (Ceres)" +
+          (options.corner_reject_k > 0.0
+               ? ", " + std::to_string(RejectedCorners(s)) + " corners left out"
+               : std::string()));
       if (auto refined = RefineActive(s, options); !refined) return refined.error();
     }
     c.views = Fits(s);
-    if (round == 0) rms_all = ActiveRms(c.views, 0);
-    if (options.reject_factor <= 0.0) break;
-    std::vector<double> rms;
-    for (const ViewFit& f : c.views) {
-      if (!f.rejected) rms.push_back(f.rms_px);
+    c.rejection_rounds = round;
+    if (round == 1) rms_all = ActiveRms(c.views, 0);
+    // What the next solve leaves out: the corners the Hampel identifier finds at this solution;
+    // once those have settled, the views that fit far worse than the median view.
+    Rejection next{s.active, s.problem.left_outlier, s.problem.right_outlier};
+    if (options.corner_reject_k > 0.0) {
+      corner_test = RejectCorners(s, c.views, options.corner_reject_k, next);
     }
-    const double limit = options.reject_factor * Median(rms);
-    std::vector<int> kept;
-    for (const int v : s.active) {
-      if (c.views[v].rms_px <= limit) {
-        kept.push_back(v);
-      } else {
-        say("rejected " + c.views[v].name + ": RMS " + Fixed(c.views[v].rms_px) + " px > " +
-            Fixed(limit) + " px (" + Fixed(options.reject_factor, 1) + " x the median)");
-      }
+    bool changed = next.left_outlier != s.problem.left_outlier ||
+                   next.right_outlier != s.problem.right_outlier;
+    if (!changed && options.corner_reject_k > 0.0) {
+      RejectMostlyOutlierViews(s, c.views, next, say);
+      changed = next.active != s.active;
     }
-    if (kept.size() == s.active.size()) break;
-    if (static_cast<int>(kept.size()) < options.min_views) {
-      return Unexpected("rejecting the outlier views leaves " + std::to_string(kept.size()) +
+    if (!changed && options.reject_factor > 0.0) {
+      RejectViews(s, c.views, options.reject_factor, next, say);
+      changed = next.active != s.active;
+    }
+    if (!changed) break;
+    if (static_cast<int>(next.active.size()) < options.min_views) {
+      return Unexpected("rejecting the outlier views leaves " + std::to_string(next.active.size()) +
                         " views; " + std::to_string(options.min_views) + " are needed");
     }
-    s.active = kept;
+    if (round >= options.max_rejection_rounds) {
+      c.rejection_settled = false;
+      say("outlier rejection did not settle in " + std::to_string(round) +
+          " solves; the last solution stands");
+      break;
+    }
+    s.active = next.active;
+    s.problem.left_outlier = next.left_outlier;
+    s.problem.right_outlier = next.right_outlier;
     if (!options.refine) {
-      // Without the refinement the rejected views cannot change the solution: one round.
+      // Without the refinement the rejections cannot change the solution: one round.
       c.views = Fits(s);
       break;
     }
@@ -457,10 +601,19 @@ Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size si
   c.left = FromIntrinsics(s.problem.left_intrinsics, options.lens);
   c.left.sigma = s.refined.left_sigma;
   c.left.rms_px = ActiveRms(c.views, 1);
+  c.left.rms_inliers_px = InlierRms(c.views, 1);
   c.left.projection_sigma_px =
       ProjectionSigma(s.problem.left_intrinsics, s.refined.left_covariance, options.lens, size);
   c.rms_px = ActiveRms(c.views, 0);
   c.rms_all_views_px = rms_all;
+  c.rms_inliers_px = InlierRms(c.views, 0);
+  c.corner_sigma_px = corner_test.sigma_px;
+  c.corner_threshold_px = corner_test.threshold_px;
+  for (const ViewFit& f : c.views) {
+    if (f.rejected) continue;
+    c.corners_used += static_cast<int>(f.residual_left.size() + f.residual_right.size());
+    c.corners_rejected += f.corners_rejected_left + f.corners_rejected_right;
+  }
   for (const ViewFit& f : c.views) {
     if (f.rejected) c.rejected.push_back(f.name);
   }
@@ -468,6 +621,7 @@ Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size si
     c.right = FromIntrinsics(s.problem.right_intrinsics, options.lens);
     c.right.sigma = s.refined.right_sigma;
     c.right.rms_px = ActiveRms(c.views, 2);
+    c.right.rms_inliers_px = InlierRms(c.views, 2);
     c.right.projection_sigma_px =
         ProjectionSigma(s.problem.right_intrinsics, s.refined.right_covariance, options.lens, size);
     c.R = Rotation(s.problem.right_from_left);
@@ -475,7 +629,8 @@ Expected<Calibration> Calibrate(const std::vector<BoardView>& views, cv::Size si
     c.baseline_m = c.T.norm();
     const Eigen::Vector3d u = c.T / c.baseline_m;
     c.baseline_sigma_m = std::sqrt(std::max(0.0, u.dot(s.refined.translation_covariance * u)));
-    c.epipolar_error_px = EpipolarError(c, views);
+    c.epipolar_error_px = EpipolarError(c, views, false);
+    c.epipolar_error_inliers_px = EpipolarError(c, views, true);
     Rectify(c);
   }
   if (!std::isfinite(c.rms_px) || !c.left.K.allFinite() || !c.T.allFinite()) {
@@ -493,6 +648,12 @@ Expected<void> CalibrationOptions::Validate() const {
     return Unexpected("reject factor " + std::to_string(reject_factor) +
                       " must be 0 (off) or above 1 (times the median view RMS)");
   }
+  if (!std::isfinite(corner_reject_k) || corner_reject_k < 0.0 ||
+      (corner_reject_k > 0.0 && corner_reject_k <= 1.0)) {
+    return Unexpected("corner rejection k " + std::to_string(corner_reject_k) +
+                      " must be 0 (off) or above 1 (times the residuals' robust sigma)");
+  }
+  if (max_rejection_rounds < 1) return Unexpected("max_rejection_rounds must be at least 1");
   if (!std::isfinite(loss_scale_px) || loss_scale_px <= 0.0) {
     return Unexpected("loss scale " + std::to_string(loss_scale_px) +
                       " must be a positive number of pixels");

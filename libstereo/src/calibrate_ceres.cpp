@@ -111,16 +111,27 @@ Expected<RefineResult> Refine(RefineProblem& p) {
   ceres::Problem problem;
   const std::size_t views = p.camera_from_board.size();
   HMI_CHECK(p.left.size() == views && (!p.stereo || p.right.size() == views));
+  HMI_CHECK(p.left_outlier.empty() || p.left_outlier.size() == views);
+  HMI_CHECK(p.right_outlier.empty() || p.right_outlier.size() == views);
+  // Whether corner i of view v is left out (corner rejection).
+  const auto left_out = [&](std::size_t v, std::size_t i) {
+    return !p.left_outlier.empty() && !p.left_outlier[v].empty() && p.left_outlier[v][i];
+  };
+  const auto right_out = [&](std::size_t v, std::size_t i) {
+    return !p.right_outlier.empty() && !p.right_outlier[v].empty() && p.right_outlier[v][i];
+  };
   int residuals = 0;
   for (std::size_t v = 0; v < views; ++v) {
     double* pose = p.camera_from_board[v].data();
     for (std::size_t i = 0; i < p.board.size(); ++i) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<LeftCornerCost, 2, kIntrinsicsSize, 6>(
-              new LeftCornerCost(p.board[i], p.left[v][i])),
-          MakeLoss(p.loss, p.loss_scale_px), p.left_intrinsics.data(), pose);
-      residuals += 2;
-      if (!p.stereo) continue;
+      if (!left_out(v, i)) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<LeftCornerCost, 2, kIntrinsicsSize, 6>(
+                new LeftCornerCost(p.board[i], p.left[v][i])),
+            MakeLoss(p.loss, p.loss_scale_px), p.left_intrinsics.data(), pose);
+        residuals += 2;
+      }
+      if (!p.stereo || right_out(v, i)) continue;
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<RightCornerCost, 2, kIntrinsicsSize, 6, 6>(
               new RightCornerCost(p.board[i], p.right[v][i])),

@@ -59,6 +59,9 @@ struct RefineProblem {
   bool stereo = false;
   std::vector<Eigen::Vector3d> board;                     // board points (metres)
   std::vector<std::vector<Eigen::Vector2d>> left, right;  // observations per view (pixels)
+  // Per view, per corner: true to leave the observation out (corner rejection); an empty
+  // vector for a view (or no vectors at all) leaves none out.
+  std::vector<std::vector<bool>> left_outlier, right_outlier;
   Intrinsics left_intrinsics{};
   Intrinsics right_intrinsics{};
   std::vector<std::array<double, 6>> camera_from_board;
@@ -80,6 +83,17 @@ struct RefineResult {
   Eigen::MatrixXd right_covariance;
   std::string covariance_problem;  // empty when the covariance was computed
 };
+
+// The Hampel identifier over residual vectors (pixels), grouped in sets (one per view and
+// camera): sigma = 1.4826 x the median of every |r_x| and |r_y| of every set, and per set and
+// residual, whether |r_x| or |r_y| exceeds k x sigma. Empty input: sigma 0, no outliers.
+struct CornerOutliers {
+  double sigma_px = 0.0;
+  double threshold_px = 0.0;
+  std::vector<std::vector<bool>> outlier;  // parallel to the sets
+};
+CornerOutliers FindCornerOutliers(const std::vector<const std::vector<Eigen::Vector2d>*>& sets,
+                                  double k);
 
 // Minimises the reprojection error of every corner over every parameter in `problem`, in place.
 // An Error when the solver fails or leaves non-finite values.

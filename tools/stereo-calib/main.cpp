@@ -69,7 +69,10 @@ nlohmann::json Flat(const Eigen::MatrixXd& m) {
 }
 
 nlohmann::json CameraJson(const stereo::CameraIntrinsics& camera) {
-  nlohmann::json out = {{"K", Flat(camera.K)}, {"dist", camera.dist}, {"rms", camera.rms_px}};
+  nlohmann::json out = {{"K", Flat(camera.K)},
+                        {"dist", camera.dist},
+                        {"rms", camera.rms_px},
+                        {"rms_inliers", camera.rms_inliers_px}};
   if (!camera.sigma.empty()) {
     out["sigma"] = {{"fx", camera.sigma[0]},
                     {"fy", camera.sigma[1]},
@@ -84,6 +87,15 @@ nlohmann::json CameraJson(const stereo::CameraIntrinsics& camera) {
                                   {"top_right", s[2]},
                                   {"bottom_left", s[3]},
                                   {"bottom_right", s[4]}};
+  }
+  return out;
+}
+
+// The indices of the flags that are set (the corners rejected, in ChessboardPoints' order).
+nlohmann::json Indices(const std::vector<bool>& flags) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < flags.size(); ++i) {
+    if (flags[i]) out.push_back(i);
   }
   return out;
 }
@@ -106,9 +118,18 @@ nlohmann::json ResultJson(const stereo::Calibration& c, const std::vector<ViewFi
       {"board", {{"size", {c.board.columns, c.board.rows}}, {"square_m", c.board.square_m}}},
       {"settings", settings},
       {"world_frame", c.world_frame},
-      {"iterations", c.iterations}};
+      {"iterations", c.iterations},
+      {"corners_used", c.corners_used},
+      {"corners_rejected", c.corners_rejected},
+      {"rms_inliers", c.rms_inliers_px},
+      {"corner_rejection",
+       {{"sigma_px", c.corner_sigma_px},
+        {"threshold_px", c.corner_threshold_px},
+        {"solves", c.rejection_rounds},
+        {"settled", c.rejection_settled}}}};
   if (c.stereo) {
     out["epipolar_error"] = c.epipolar_error_px;
+    out["epipolar_error_inliers"] = c.epipolar_error_inliers_px;
     out["left"] = CameraJson(c.left);
     out["right"] = CameraJson(c.right);
     out["R"] = Flat(c.R);
@@ -129,12 +150,19 @@ nlohmann::json ResultJson(const stereo::Calibration& c, const std::vector<ViewFi
   nlohmann::json views = nlohmann::json::array();
   for (std::size_t v = 0; v < c.views.size(); ++v) {
     const stereo::ViewFit& f = c.views[v];
-    nlohmann::json view = {
-        {"name", f.name}, {"left", files[v].left}, {"rms", f.rms_px}, {"rejected", f.rejected}};
+    nlohmann::json view = {{"name", f.name},
+                           {"left", files[v].left},
+                           {"rms", f.rms_px},
+                           {"rejected", f.rejected},
+                           {"corners_rejected", f.corners_rejected_left + f.corners_rejected_right},
+                           {"outliers_left", Indices(f.outlier_left)}};
     if (c.stereo) {
       view["right"] = files[v].right;
       view["rms_left"] = f.rms_left_px;
       view["rms_right"] = f.rms_right_px;
+      view["corners_rejected_left"] = f.corners_rejected_left;
+      view["corners_rejected_right"] = f.corners_rejected_right;
+      view["outliers_right"] = Indices(f.outlier_right);
     }
     views.push_back(view);
   }
@@ -152,7 +180,7 @@ int main(int argc, char** argv) {
       "--square 0.025 --json calib.json --yaml calib.yml --plot residuals.png",
       kTool};
   std::string left_glob, right_glob, images_glob, board_text, loss_name = "none", world = "first";
-  double square_m = 0.0, reject_factor = 0.0, loss_scale = 1.0;
+  double square_m = 0.0, reject_factor = 0.0, reject_corners = 0.0, loss_scale = 1.0;
   bool rational = false, no_refine = false, quiet = false;
   int min_views = 3;
   fs::path json_out, yaml_out, plot_out, cameras_out;
@@ -180,6 +208,11 @@ int main(int argc, char** argv) {
   app.add_option("--reject", reject_factor,
                  "reject views whose RMS exceeds this many times the median, and solve again "
                  "(0: off)")
+      ->capture_default_str();
+  app.add_option("--reject-corners", reject_corners,
+                 "reject corners whose x or y residual exceeds this many robust sigmas (1.4826 x "
+                 "the median absolute residual), solve again until none changes (3: the usual "
+                 "rule; 0: off)")
       ->capture_default_str();
   app.add_option("--world", world,
                  "world frame of the 3x4 matrices: first (the first view's board) | camera | "
@@ -239,6 +272,7 @@ int main(int argc, char** argv) {
                                          : stereo::RobustLoss::kNone;
   options.loss_scale_px = loss_scale;
   options.reject_factor = reject_factor;
+  options.corner_reject_k = reject_corners;
   options.min_views = min_views;
   options.world = world == "first" ? "" : world;
   if (auto valid = options.Validate(); !valid) return tools::BadInput(kTool, valid.error().message);
@@ -347,12 +381,35 @@ int main(int argc, char** argv) {
   }
   std::printf("\n");
   for (const std::string& name : c.rejected) std::printf("rejected: %s\n", name.c_str());
+  if (reject_corners > 0.0) {
+    std::printf(
+        "corners rejected: %d of %d (residual x or y > %.3f px = %.1f x sigma %.4f px, %d "
+        "solves%s); inliers RMS %.4f px",
+        c.corners_rejected, c.corners_used, c.corner_threshold_px, reject_corners,
+        c.corner_sigma_px, c.rejection_rounds, c.rejection_settled ? "" : ", not settled",
+        c.rms_inliers_px);
+    if (c.stereo) {
+      std::printf(" (left %.4f, right %.4f), epipolar error %.4f px", c.left.rms_inliers_px,
+                  c.right.rms_inliers_px, c.epipolar_error_inliers_px);
+    }
+    std::printf("\n");
+    for (const stereo::ViewFit& f : c.views) {
+      if (f.corners_rejected_left + f.corners_rejected_right == 0) continue;
+      if (c.stereo) {
+        std::printf("  %s: %d left, %d right\n", f.name.c_str(), f.corners_rejected_left,
+                    f.corners_rejected_right);
+      } else {
+        std::printf("  %s: %d\n", f.name.c_str(), f.corners_rejected_left);
+      }
+    }
+  }
 
   const nlohmann::json settings = {{"lens_model", rational ? "rational" : "five-parameter"},
                                    {"refined", !no_refine},
                                    {"loss", loss_name},
                                    {"loss_scale_px", loss_scale},
-                                   {"reject_factor", reject_factor}};
+                                   {"reject_factor", reject_factor},
+                                   {"reject_corners", reject_corners}};
   const std::string json = ResultJson(c, view_files, without_board, settings).dump(1) + "\n";
   std::string cameras;
   if (!cameras_out.empty()) {

@@ -40,6 +40,7 @@ void DrawVectors(cv::Mat& panel, const stereo::Calibration& c, bool right, doubl
     const stereo::ViewFit& fit = c.views[v];
     const auto& residuals = right ? fit.residual_right : fit.residual_left;
     const auto& corners = right ? fit.corners_right : fit.corners_left;
+    const auto& outliers = right ? fit.outlier_right : fit.outlier_left;
     const cv::Scalar colour = fit.rejected ? kRed : PairColour(static_cast<int>(v) + 1);
     for (std::size_t i = 0; i < residuals.size() && i < corners.size(); ++i) {
       const cv::Point2f from = corners[i];
@@ -47,6 +48,7 @@ void DrawVectors(cv::Mat& panel, const stereo::Calibration& c, bool right, doubl
                            from.y + static_cast<float>(gain * residuals[i].y()));
       cv::line(panel, from, to, colour, 1, cv::LINE_AA);
       cv::circle(panel, from, 1, colour, cv::FILLED, cv::LINE_AA);
+      if (i < outliers.size() && outliers[i]) cv::circle(panel, from, 5, kRed, 1, cv::LINE_AA);
     }
   }
   const std::string label = std::string(right      ? "right"

@@ -10,9 +10,9 @@ namespace tools {
 
 // One panel per camera (the first view's image, dimmed, for orientation) with every corner's
 // residual vector drawn from the corner, magnified (the factor is written on the panel), one
-// colour per view and rejected views in red; below, a bar chart of the views' RMS (left and
-// right camera), the median and the rejection limit when there is one. `backgrounds` holds
-// one image per camera (grey or colour, the calibration's image size).
+// colour per view, rejected views in red and rejected corners ringed in red; below, a bar chart of
+// the views' RMS (left and right camera), the median and the rejection limit when there is one.
+// `backgrounds` holds one image per camera (grey or colour, the calibration's image size).
 cv::Mat ResidualPlot(const stereo::Calibration& calibration,
                      const std::vector<cv::Mat>& backgrounds, double reject_factor);
 

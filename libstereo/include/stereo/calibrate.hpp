@@ -5,8 +5,10 @@
 // calibration; here P comes from a chessboard calibration (Zhang, "A flexible new technique for
 // camera calibration", PAMI 2000) whose closed-form seed is OpenCV's (calibrateCamera,
 // stereoCalibrate) and whose final solution is one joint non-linear least-squares refinement of
-// every parameter (Ceres, optionally with a robust loss), with outlier views rejected and the
-// problem solved again. Standard deviations come from the solution's covariance.
+// every parameter (Ceres, optionally with a robust loss), with outliers rejected (whole views
+// that fit far worse than the median view, and single corners by the Hampel identifier on the
+// residuals) and the problem solved again. Standard deviations come from the solution's
+// covariance.
 //
 // Conventions (docs/conventions.md, docs/calibration.md): pixel (0, 0) is the centre of the
 // top-left pixel, x right, y down (OpenCV's, so OpenCV's corners are used unchanged). The board
@@ -72,22 +74,36 @@ struct CalibrationOptions {
   // A view whose RMS exceeds reject_factor times the median view RMS is rejected and the
   // problem solved again (until no view is rejected); 0 turns rejection off.
   double reject_factor = 0.0;
-  int min_views = 3;  // fewer usable views than this is an Error
+  // Corner rejection, the Hampel identifier applied to the residuals: after a solve, the robust
+  // per-coordinate standard deviation of the residuals is sigma = 1.4826 x the median of |r_x|
+  // and |r_y| over every corner of the views in use, both cameras (1.4826 makes it the standard
+  // deviation of Gaussian residuals); a corner whose x or y residual exceeds corner_reject_k x
+  // sigma is left out of the next solve, in the camera where it is an outlier. Repeated, from
+  // the current solution, until the set of rejected corners no longer changes (a corner whose
+  // residual falls back below the threshold comes back); once they have settled, a view that has
+  // lost more than half its corners in a camera is rejected whole. 0 turns it off; 3 is the usual
+  // rule (Hampel's identifier; it rejects 0.54 % of corners whose residuals are Gaussian). With
+  // reject_factor too, views are judged (on all their corners) each time the corners settle.
+  double corner_reject_k = 0.0;
+  int max_rejection_rounds = 30;  // solves of corner and view rejection together
+  int min_views = 3;              // fewer usable views than this is an Error
   int max_iterations = 200;
   // The world frame of the 3x4 matrices: "" = the board frame of the first view used,
   // "camera" = the left (or only) camera's frame, otherwise the name of a view (its board).
   std::string world;
 
-  // Refuses a non-finite or negative factor or scale, min_views < 3, max_iterations < 1.
+  // Refuses a non-finite or negative factor, k or scale, a corner_reject_k in (0, 1],
+  // min_views < 3, max_iterations < 1, max_rejection_rounds < 1.
   Expected<void> Validate() const;
 };
 
 // One camera's intrinsics with their 1-sigma standard deviations.
 struct CameraIntrinsics {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  std::vector<double> dist;   // 5 or 8 coefficients, OpenCV's order
-  std::vector<double> sigma;  // fx fy cx cy, then one per coefficient of `dist`
-  double rms_px = 0.0;        // over this camera's corners in the views used
+  std::vector<double> dist;     // 5 or 8 coefficients, OpenCV's order
+  std::vector<double> sigma;    // fx fy cx cy, then one per coefficient of `dist`
+  double rms_px = 0.0;          // over this camera's corners in the views used
+  double rms_inliers_px = 0.0;  // over those corner rejection kept (= rms_px when off)
   // 1-sigma (worst direction) uncertainty of the projection at the image centre and its four
   // corners (top-left, top-right, bottom-left, bottom-right), in pixels, from the intrinsics'
   // covariance, for a direction fixed in the camera frame up to the camera rotation that best
@@ -108,6 +124,12 @@ struct ViewFit {
   std::vector<Eigen::Vector2d> residual_right;
   std::vector<cv::Point2f> corners_left;  // where each residual was measured
   std::vector<cv::Point2f> corners_right;
+  // Corner rejection: per corner, true where it was left out of the solution as an outlier
+  // (empty: none), and the counts. Always empty in a rejected view.
+  std::vector<bool> outlier_left;
+  std::vector<bool> outlier_right;
+  int corners_rejected_left = 0;
+  int corners_rejected_right = 0;
 };
 
 // A calibration of one camera (CalibrateCamera) or of a stereo pair (CalibrateStereo; then
@@ -124,9 +146,19 @@ struct Calibration {
   double baseline_m = 0.0;                          // |T|
   double baseline_sigma_m = 0.0;
   double rms_px = 0.0;             // all corners of the views used, both cameras (OpenCV's RMS)
-  double rms_all_views_px = 0.0;   // the first solution, before any view was rejected
+  double rms_all_views_px = 0.0;   // the first solution, before any view or corner was rejected
   double epipolar_error_px = 0.0;  // mean point-to-epipolar-line distance, views used
-  std::vector<ViewFit> views;      // every view given, in order, the rejected ones marked
+  // Corner rejection (CalibrationOptions::corner_reject_k > 0); with it off, the inlier figures
+  // equal the all-corner ones and the counts are 0.
+  int corners_used = 0;                    // corner observations in the views used, both cameras
+  int corners_rejected = 0;                // of those, left out as outliers
+  double corner_sigma_px = 0.0;            // the robust sigma at the final solution
+  double corner_threshold_px = 0.0;        // corner_reject_k x corner_sigma_px
+  double rms_inliers_px = 0.0;             // over the corners not rejected (mrcal's RMS)
+  double epipolar_error_inliers_px = 0.0;  // over the corner pairs kept in both cameras
+  int rejection_rounds = 0;                // solves of the rejection loop
+  bool rejection_settled = true;           // false: max_rejection_rounds ran out first
+  std::vector<ViewFit> views;              // every view given, in order, the rejected ones marked
   std::vector<std::string> rejected;
   int iterations = 0;  // of the final refinement
   // Rectification (cv::stereoRectify, zero disparity at infinity, alpha = 0).
