@@ -2,5 +2,15 @@
 # file formats, never its internals.
 hmi_library(plan
   src/blobs.cpp
+  src/command.cpp
+  src/domain.cpp
+  src/expand.cpp
+  src/knowledge.cpp
+  src/planner.cpp
 )
-target_link_libraries(plan PUBLIC stereo::stereo Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(plan PUBLIC stereo::stereo Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+
+# The bundled knowledge base (world.yaml, plan.yaml, domain.yaml): installed beside the
+# libraries' data; the plan tool finds it from the build tree through PLAN_SOURCE_KB_DIR.
+install(DIRECTORY kb/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stripe-hmi/kb)

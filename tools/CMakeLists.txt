@@ -31,3 +31,11 @@ hmi_add_tool(stripe-match stereo::stereo point_cloud_io opencv_imgproc opencv_im
 hmi_add_tool(stripe-eval stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
 hmi_add_tool(stereo-calib stereo::calib opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 target_sources(stereo-calib PRIVATE stereo-calib/residual_plot.cpp stereo-calib/dlt_command.cpp)
+# The planner (tools/plan/main.cpp): target plan-tool, because the library target is `plan`;
+# the executable is `plan`. It finds the bundled knowledge base of the source tree by default.
+add_executable(plan-tool plan/main.cpp)
+set_target_properties(plan-tool PROPERTIES OUTPUT_NAME plan)
+target_link_libraries(plan-tool PRIVATE tool_common plan::plan nlohmann_json::nlohmann_json)
+target_compile_definitions(plan-tool PRIVATE PLAN_SOURCE_KB_DIR="${PROJECT_SOURCE_DIR}/libplan/kb")
+hmi_project_target(plan-tool)
+install(TARGETS plan-tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
