@@ -68,6 +68,14 @@ hmi_add_test(test_calibrate_tool SOURCES test_calibrate_tool.cpp
 foreach(suite test_calibrate test_calibrate_tool)
   target_compile_definitions(${suite} PRIVATE OPENCV_SAMPLE_DIR="${HMI_OPENCV_SAMPLE_DIR}")
 endforeach()
-target_compile_definitions(test_calibrate_tool PRIVATE STEREO_CALIB="$<TARGET_FILE:stereo-calib>")
-add_dependencies(test_calibrate_tool stereo-calib)
+target_compile_definitions(test_calibrate_tool PRIVATE STEREO_CALIB="$<TARGET_FILE:stereo-calib>"
+  STRIPE_SYNTH="$<TARGET_FILE:stripe-synth>")
+add_dependencies(test_calibrate_tool stereo-calib stripe-synth)
 hmi_add_test(test_dlt SOURCES test_dlt.cpp LIBS stereo::calib stereo::stereo)
+
+# libplan: knowledge bases, the planner on the paper's examples, and the plan tool end to end.
+hmi_add_test(test_plan_knowledge SOURCES test_plan_knowledge.cpp LIBS plan::plan)
+hmi_add_test(test_plan SOURCES test_plan.cpp LIBS plan::plan)
+hmi_add_test(test_plan_tool SOURCES test_plan_tool.cpp LIBS plan::plan nlohmann_json::nlohmann_json)
+target_compile_definitions(test_plan_tool PRIVATE PLAN_TOOL="$<TARGET_FILE:plan-tool>")
+add_dependencies(test_plan_tool plan-tool)

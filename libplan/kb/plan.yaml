@@ -120,7 +120,7 @@ actions:
       - { action: place, thing: thing, destination: destination }
   put-in:
     slots: { thing: object, container: object }
-    add: [in(thing, container)]
+    add: ["in(thing, container)"]
     subactions:
       - { action: pick, thing: thing }
       - { action: transport, thing: thing, destination: container }

@@ -94,7 +94,8 @@ std::string DomainBase::Identify(const std::string& id, const std::string& noun,
     return o->id + " is replaced by " + noun + " (pose from vision, the rest from the WorldBase)" +
            note;
   }
-  return o->id + " is a " + noun + note;
+  const bool vowel = std::string("aeiou").find(noun[0]) != std::string::npos;
+  return o->id + (vowel ? " is an " : " is a ") + noun + note;
 }
 
 Eigen::Vector3d DomainBase::Dimensions(const DomainObject& o, const WorldBase& world,

@@ -51,13 +51,14 @@ std::string Substitute(const std::string& literal, const std::map<std::string, s
 Expander::Expander(KnowledgeBase& kb, const DomainBase& domain, const std::set<std::string>& facts,
                    const std::set<std::string>& abstract_grasp,
                    const std::map<std::string, Eigen::Vector3d>& user_grasp,
-                   std::map<std::string, Why> bound_why)
+                   std::map<std::string, Why> bound_why, std::optional<Eigen::Vector3d> hand)
     : kb_(kb),
       domain_(domain),
       facts_(facts),
       abstract_grasp_(abstract_grasp),
       user_grasp_(user_grasp),
-      bound_why_(std::move(bound_why)) {
+      bound_why_(std::move(bound_why)),
+      hand_(hand) {
   for (const DomainObject& o : domain_.Objects()) origin_[o.id] = o.centre;
 }
 

@@ -26,7 +26,7 @@ class Expander {
   Expander(KnowledgeBase& kb, const DomainBase& domain, const std::set<std::string>& facts,
            const std::set<std::string>& abstract_grasp,
            const std::map<std::string, Eigen::Vector3d>& user_grasp,
-           std::map<std::string, Why> bound_why);
+           std::map<std::string, Why> bound_why, std::optional<Eigen::Vector3d> hand);
 
   // False with failure() set where a precondition fails or a value cannot be had.
   bool Expand(const ActionTemplate& action, const std::map<std::string, std::string>& bindings,
@@ -38,6 +38,7 @@ class Expander {
   const std::string& failure() const { return failure_; }
   const std::vector<std::string>& notes() const { return notes_; }
   bool learned() const { return learned_; }
+  const std::optional<Eigen::Vector3d>& hand() const { return hand_; }
 
  private:
   struct Value {

@@ -387,6 +387,29 @@ Expected<PlanBase> ParsePlanYaml(const std::string& text, const std::string& sou
                                       {"overrides", &a.overrides}}) {
         if (Present(n[key])) *list = Words(n[key], path + "." + key);
       }
+      // Literals: NAME or NAME(slot, ...) over this action's slots.
+      for (const char* key : {"preconditions", "add", "delete"}) {
+        if (!Present(n[key])) continue;
+        for (const std::string& literal : Words(n[key], path + "." + key)) {
+          const auto open = literal.find('(');
+          if (open == std::string::npos) continue;
+          if (literal.back() != ')' || open == 0) {
+            Fail(n[key], path + "." + key + ": '" + literal +
+                             "' is not NAME(slot, ...) (quote a literal with a comma)");
+          }
+          std::string args = literal.substr(open + 1, literal.size() - open - 2) + ",";
+          for (std::size_t start = 0, comma; (comma = args.find(',', start)) != std::string::npos;
+               start = comma + 1) {
+            std::string arg = args.substr(start, comma - start);
+            arg.erase(0, arg.find_first_not_of(' '));
+            arg.erase(arg.find_last_not_of(' ') + 1);
+            if (std::none_of(a.slots.begin(), a.slots.end(),
+                             [&](const auto& s) { return s.first == arg; })) {
+              Fail(n[key], path + "." + key + ": '" + literal + "' names no slot '" + arg + "'");
+            }
+          }
+        }
+      }
       for (const char* key : {"constraints", "overrides"}) {
         if (Present(n[key])) {
           CheckConstraints(Words(n[key], path), n[key], path + "." + key, &plans);

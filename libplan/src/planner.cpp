@@ -85,9 +85,14 @@ Reply Planner::Run(const Command& c, const std::map<std::string, std::string>& f
   if (c.verb == "load" && w.size() == 2) return Load(SecondWord(c.text));
   if (c.verb == "grasp-failed" || (Has(w, "nothing") && Has(w, "held"))) return GraspFailed(c);
   // "blob:2 moved to location:..." / "blob:2 is at location:...": the world changed.
-  if (c.arguments.size() == 1 && c.arguments[0].kind == Reference::Kind::kLocation &&
-      (Has(w, "moved") || Has(w, "at")) && domain_.Find(c.verb, kb_.world)) {
-    return Moved(domain_.Find(c.verb, kb_.world)->id, c.arguments[0].point, c.text);
+  if ((Has(w, "moved") || (w.size() >= 2 && (w[1] == "at" || w[1] == "is") && Has(w, "at"))) &&
+      domain_.Find(c.verb, kb_.world)) {
+    for (const Reference& r : c.arguments) {
+      if (r.kind == Reference::Kind::kLocation) {
+        return Moved(domain_.Find(c.verb, kb_.world)->id, r.point, c.text);
+      }
+    }
+    return Ask("Where is " + c.verb + " now? Give location:x,y,z.");
   }
   if (const auto is = std::find(w.begin(), w.end(), "is"); is != w.end() && is != w.begin()) {
     return Identify(c);
@@ -204,7 +209,9 @@ Reply Planner::Act(const ActionTemplate& action, const Command& c,
       }
       if (kind == SlotKind::kObject) break;
     }
-    if (pick >= 0) {
+    // A location word no gesture bound ("there") leaves the location to be asked for.
+    if (pick >= 0 &&
+        !(kind == SlotKind::kLocation && c.arguments[pick].kind == Reference::Kind::kUnbound)) {
       used[pick] = true;
       filled[slot] = c.arguments[pick].kind == Reference::Kind::kLocation
                          ? c.arguments[pick].word
@@ -252,7 +259,7 @@ Reply Planner::Act(const ActionTemplate& action, const Command& c,
       bindings[slot] = value;
     }
   }
-  internal::Expander expander(kb_, domain_, facts_, abstract_grasp_, user_grasp_, bound_why);
+  internal::Expander expander(kb_, domain_, facts_, abstract_grasp_, user_grasp_, bound_why, hand_);
   const DomainBase before = domain_;
   const std::set<std::string> facts_before = facts_;
   if (!expander.Expand(action, bindings, {})) {
@@ -267,6 +274,13 @@ Reply Planner::Act(const ActionTemplate& action, const Command& c,
   r.notes = expander.notes();
   domain_ = expander.domain();
   facts_ = expander.facts();
+  hand_before_last_ = hand_;
+  hand_ = expander.hand();
+  last_grasped_.clear();
+  for (const Step& s : r.steps) {
+    if (s.action != "close-gripper" || s.object.empty()) continue;
+    if (const DomainObject* o = domain_.Find(s.object, kb_.world)) last_grasped_ = o->id;
+  }
   before_last_ = before;
   facts_before_last_ = facts_before;
   last_command_ = c;
@@ -356,16 +370,14 @@ Reply Planner::Load(const std::filesystem::path& file) {
 
 Reply Planner::GraspFailed(const Command& c) {
   (void)c;
-  std::string id;
-  for (const std::string& f : facts_) {
-    if (f.rfind("holding(", 0) == 0) id = f.substr(8, f.size() - 9);
-  }
+  const std::string id = last_grasped_;
   if (!last_command_ || id.empty()) {
-    return Ask("Which grasp failed? Nothing is held in the plan I know of.");
+    return Ask("Which grasp failed? The last plan grasped nothing.");
   }
   // The plan stopped at the grasp: the world is as it was before it.
   domain_ = before_last_;
   facts_ = facts_before_last_;
+  hand_ = hand_before_last_;
   pending_command_ = *last_command_;
   pending_filled_ = last_filled_;
   pending_slot_ = "grasp:" + id;
@@ -387,6 +399,7 @@ Reply Planner::Moved(const std::string& id, const Eigen::Vector3d& point, const 
   if (replan) {
     domain_ = before_last_;
     facts_ = facts_before_last_;
+    hand_ = hand_before_last_;
   }
   DomainObject* o = domain_.Find(id, kb_.world);
   o->centre.x() = point.x();

@@ -93,7 +93,9 @@ class Planner {
   // The last plan, so feedback can replan it.
   std::optional<Command> last_command_;
   std::map<std::string, std::string> last_filled_;
+  std::string last_grasped_;  // the object of the last plan's close-gripper step
   DomainBase before_last_;
+  std::optional<Eigen::Vector3d> hand_, hand_before_last_;  // where the last plan left the gripper
   std::set<std::string> facts_before_last_;
   // Asked by the user or forced by a failure: per object id.
   std::set<std::string> abstract_grasp_;
