@@ -68,8 +68,9 @@ hmi_add_test(test_calibrate_tool SOURCES test_calibrate_tool.cpp
 foreach(suite test_calibrate test_calibrate_tool)
   target_compile_definitions(${suite} PRIVATE OPENCV_SAMPLE_DIR="${HMI_OPENCV_SAMPLE_DIR}")
 endforeach()
-target_compile_definitions(test_calibrate_tool PRIVATE STEREO_CALIB="$<TARGET_FILE:stereo-calib>")
-add_dependencies(test_calibrate_tool stereo-calib)
+target_compile_definitions(test_calibrate_tool PRIVATE STEREO_CALIB="$<TARGET_FILE:stereo-calib>"
+  STRIPE_SYNTH="$<TARGET_FILE:stripe-synth>")
+add_dependencies(test_calibrate_tool stereo-calib stripe-synth)
 hmi_add_test(test_dlt SOURCES test_dlt.cpp LIBS stereo::calib stereo::stereo)
 
 # libplan: knowledge bases, the planner on the paper's examples, and the plan tool end to end.

@@ -1,6 +1,7 @@
 // stereo-calib end to end, as a user runs it: the outputs on OpenCV's sample, and bad input
 // (no images, unreadable or mixed-size images, no board, too few views, bad arguments): exit
-// code 2, one line on stderr naming the file or value, and no output file left behind.
+// code 2, one line on stderr naming the file or value, and no output file left behind; and the
+// paper's DLT loop closed on a marker run that stripe-synth renders.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -14,6 +15,7 @@
 #include "dlt_fixtures.hpp"
 #include "stereo/file_io.hpp"
 #include "stereo/scene.hpp"
+#include "stereo/triangulate.hpp"
 #include "temp_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -29,10 +31,10 @@ struct ToolRun {
   std::string err;
 };
 
-ToolRun Calib(const std::string& args, const fs::path& scratch) {
+ToolRun Run(const char* tool, const std::string& args, const fs::path& scratch) {
   const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = std::string("'") + STEREO_CALIB + "' " + args + " >'" + out.string() +
-                              "' 2>'" + err.string() + "'";
+  const std::string command =
+      std::string("'") + tool + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(command.c_str());
   ToolRun run;
   run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -41,6 +43,10 @@ ToolRun Calib(const std::string& args, const fs::path& scratch) {
   fs::remove(out);
   fs::remove(err);
   return run;
+}
+
+ToolRun Calib(const std::string& args, const fs::path& scratch) {
+  return Run(STEREO_CALIB, args, scratch);
 }
 
 int Lines(const std::string& text) {
@@ -344,6 +350,112 @@ TEST(StereoCalibTool, DltRefusesDegenerateAndMalformedRuns) {
                 "' --scene-cameras '" + (tmp / "c.yaml").string() + "'",
             tmp.path());
   ExpectBadInput(no_size, "--image-size", out, "no image size");
+}
+
+stereo::Matrix34d Matrix34(const nlohmann::json& numbers) {
+  stereo::Matrix34d P;
+  for (int i = 0; i < 12; ++i) P(i / 4, i % 4) = numbers.at(i).get<double>();
+  return P;
+}
+
+Eigen::Vector3d Vector3(const nlohmann::json& numbers) {
+  return {numbers.at(0).get<double>(), numbers.at(1).get<double>(), numbers.at(2).get<double>()};
+}
+
+Eigen::Vector2d Vector2(const nlohmann::json& numbers) {
+  return {numbers.at(0).get<double>(), numbers.at(1).get<double>()};
+}
+
+// One turn of the loop: stripe-synth marker-run (the renderer's rig and sensor, `noise` options)
+// then stereo-calib dlt on its CSV; the recovered matrices against the true ones.
+struct MarkerLoop {
+  int rows = 0;
+  double detection_rms_px = 0.0;  // detected pixels against the true projection
+  double truth_max_px = 0.0;      // every grid position: recovered P against true P
+  double truth_rms_px = 0.0;
+  double fit_max_px = 0.0;            // dlt's own reprojection maximum (of the detected pixels)
+  double rms_mm = 0.0, max_mm = 0.0;  // triangulation through the recovered matrices
+  double median_mm = 0.0;
+  double true_rms_mm = 0.0;  // the same pixels through the true matrices
+};
+
+MarkerLoop CloseTheLoop(const std::string& noise, const fs::path& scratch) {
+  MarkerLoop loop;
+  const fs::path folder = scratch / "run", dlt = scratch / "dlt.json";
+  const ToolRun synth = Run(STRIPE_SYNTH,
+                            "marker-run --seed 1 --overwrite --no-images --quiet " + noise +
+                                " --out '" + folder.string() + "'",
+                            scratch);
+  EXPECT_EQ(synth.code, 0) << synth.err;
+  const ToolRun calib = Calib("dlt --quiet --points '" + (folder / "marker_run.csv").string() +
+                                  "' --json '" + dlt.string() + "'",
+                              scratch);
+  EXPECT_EQ(calib.code, 0) << calib.err;
+  if (synth.code != 0 || calib.code != 0) return loop;
+  const auto truth = nlohmann::json::parse(*stereo::ReadTextFile(folder / "marker_run.json"));
+  const auto result = nlohmann::json::parse(*stereo::ReadTextFile(dlt));
+  loop.rows = result["points"].get<int>();
+  loop.detection_rms_px = truth["detection"]["rms_px"].get<double>();
+  loop.fit_max_px = std::max(result["left"]["reprojection_max_px"].get<double>(),
+                             result["right"]["reprojection_max_px"].get<double>());
+  loop.rms_mm = result["triangulation"]["rms_mm"].get<double>();
+  loop.median_mm = result["triangulation"]["median_mm"].get<double>();
+  loop.max_mm = result["triangulation"]["max_mm"].get<double>();
+  const stereo::Matrix34d true_left = Matrix34(truth["P_left"]);
+  const stereo::Matrix34d true_right = Matrix34(truth["P_right"]);
+  const stereo::Matrix34d left = Matrix34(result["P_left"]);
+  const stereo::Matrix34d right = Matrix34(result["P_right"]);
+  double squared = 0.0, true_squared = 0.0;
+  int projected = 0, triangulated = 0;
+  for (const auto& position : truth["positions"]) {
+    const Eigen::Vector3d X = Vector3(position["point"]);
+    for (const auto& [estimate, real] : {std::pair{&left, &true_left}, {&right, &true_right}}) {
+      const double d = (stereo::ProjectPoint(*estimate, X) - stereo::ProjectPoint(*real, X)).norm();
+      loop.truth_max_px = std::max(loop.truth_max_px, d);
+      squared += d * d;
+      ++projected;
+    }
+    if (!position["in_csv"].get<bool>()) continue;
+    const auto ideal = stereo::TriangulatePoint(true_left, Vector2(position["left"]), true_right,
+                                                Vector2(position["right"]), true);
+    EXPECT_TRUE(ideal.has_value());
+    if (!ideal) continue;
+    true_squared += (ideal->point_in_world - X).squaredNorm();
+    ++triangulated;
+  }
+  loop.truth_rms_px = std::sqrt(squared / std::max(1, projected));
+  loop.true_rms_mm = 1000.0 * std::sqrt(true_squared / std::max(1, triangulated));
+  std::printf(
+      "marker run %s: %d rows, detection RMS %.4f px; recovered matrices reproject the grid "
+      "within %.4f px of the true ones (RMS %.4f px), fit max %.4f px; triangulation RMS %.3f mm, "
+      "median %.3f mm, max %.3f mm (through the true matrices: RMS %.3f mm)\n",
+      noise.empty() ? "(default noise)" : noise.c_str(), loop.rows, loop.detection_rms_px,
+      loop.truth_max_px, loop.truth_rms_px, loop.fit_max_px, loop.rms_mm, loop.median_mm,
+      loop.max_mm, loop.true_rms_mm);
+  return loop;
+}
+
+TEST(StereoCalibTool, DltClosesTheLoopOnARenderedMarkerRun) {
+  // stripe-synth marker-run (48 grid positions rendered in both cameras, the marker found in
+  // each image) then stereo-calib dlt. Noise-free sensor: the recovered matrices reproject
+  // every grid position within 0.05 px of the true matrices (issue 4's bound). The renderer's
+  // default sensor noise, and 25 DN read noise (about the issue's 0.3 px of pixel noise): the
+  // triangulation error statistics are printed, and the recovered matrices triangulate the
+  // detected pixels within 1.3 times the error of the true matrices (they add little to the
+  // pixels' own error) and reproject the grid within 3 times the detection RMS of the truth.
+  TempFolder tmp;
+  const MarkerLoop clean = CloseTheLoop("--noise 0 --shot 0", tmp.path());
+  EXPECT_EQ(clean.rows, 48);
+  EXPECT_LT(clean.truth_max_px, 0.05);
+  EXPECT_LT(clean.fit_max_px, 0.05);
+  for (const std::string noise : {"", "--noise 25"}) {
+    const MarkerLoop noisy = CloseTheLoop(noise, tmp.path());
+    EXPECT_EQ(noisy.rows, 48) << noise;
+    EXPECT_GT(noisy.detection_rms_px, clean.detection_rms_px) << noise;
+    EXPECT_LT(noisy.rms_mm, 1.3 * noisy.true_rms_mm) << noise;
+    EXPECT_LT(noisy.truth_rms_px, 3.0 * noisy.detection_rms_px) << noise;
+    EXPECT_GE(noisy.max_mm, noisy.median_mm);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The renderer against geometry computed independently of it: stripe points on their planes and
 // where P projects them, truth segments on the objects' poses, real projector shadows, laser
-// spots where truth says, OpenCV's projection of the distortion model, and determinism by seed.
+// spots where truth says, OpenCV's projection of the distortion model, determinism by seed, and
+// the marker run: the marker found where its centre projects, and the marker detector itself.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -11,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stereo/camera.hpp"
+#include "synth/marker_run.hpp"
 #include "synth/render.hpp"
 #include "synth/scene_spec.hpp"
 
@@ -361,6 +363,145 @@ TEST(Synth, RandomScenesPlaceObjectsApartInsideTheWorkspace) {
     full += synth::MakeRandomScene(seed, eight).objects.size() == 8u ? 1 : 0;
   }
   EXPECT_GE(full, 45);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The marker run (synth/marker_run.hpp).
+
+struct DetectionError {
+  int found = 0;
+  double rms_px = 0.0;
+  double max_px = 0.0;
+};
+
+// The detected pixels against the projection of the marker's centre, both cameras.
+DetectionError Detection(const synth::MarkerRun& run) {
+  DetectionError e;
+  double sum = 0.0;
+  for (const synth::MarkerPosition& p : run.positions) {
+    for (int c = 0; c < 2; ++c) {
+      const auto& found = c ? p.right : p.left;
+      const auto& truth = c ? p.right_truth : p.left_truth;
+      if (!found || !truth) continue;
+      const double d = (*found - *truth).norm();
+      sum += d * d;
+      e.max_px = std::max(e.max_px, d);
+      ++e.found;
+    }
+  }
+  e.rms_px = e.found ? std::sqrt(sum / e.found) : 0.0;
+  return e;
+}
+
+// The renderer's sensor without read or shot noise.
+synth::MarkerRunOptions NoiseFree() {
+  synth::MarkerRunOptions options;
+  options.imaging.noise_sigma = 0.0;
+  options.imaging.shot_gain = 0.0;
+  return options;
+}
+
+TEST(SynthMarkerRun, DetectedPixelsAreTheProjectionOfTheMarkersCentre) {
+  // 48 grid positions in both cameras of the default rig: the marker is found in all 96 images;
+  // noise-free, within 0.05 px of the projection of its centre (what is left: the perspective
+  // shift of a sphere's image and 8-bit rounding); with the default sensor noise, within 0.1 px
+  // RMS. The images are the rig's size, the marker is the brightest spot in them, and the
+  // cameras are the rig's (P projects the centre where Project does).
+  for (const bool noisy : {false, true}) {
+    const synth::MarkerRunOptions options = noisy ? synth::MarkerRunOptions{} : NoiseFree();
+    const auto run = synth::RenderMarkerRun(options, 3, true);
+    ASSERT_TRUE(run.has_value()) << run.error().message;
+    ASSERT_EQ(run->positions.size(), 48u);
+    const DetectionError e = Detection(*run);
+    std::printf("marker run (%s): %d of 96 found, detection error RMS %.4f px, max %.4f px\n",
+                noisy ? "default sensor noise" : "noise-free", e.found, e.rms_px, e.max_px);
+    EXPECT_EQ(e.found, 96);
+    if (noisy) {
+      EXPECT_LT(e.rms_px, 0.1);
+    } else {
+      EXPECT_LT(e.max_px, 0.05);
+    }
+    for (const synth::MarkerPosition& p : run->positions) {
+      for (int c = 0; c < 2; ++c) {
+        const cv::Mat1b& image = c ? p.right_image : p.left_image;
+        const auto& truth = c ? p.right_truth : p.left_truth;
+        ASSERT_EQ(image.size(), cv::Size(640, 486));
+        ASSERT_TRUE(truth.has_value());
+        const stereo::Matrix34d& P = c ? run->right.P : run->left.P;
+        EXPECT_LT((stereo::ProjectPoint(P, p.point_in_world) - *truth).norm(), 1e-9);
+        cv::Point brightest;
+        cv::minMaxLoc(image, nullptr, nullptr, nullptr, &brightest);
+        EXPECT_LT(std::hypot(brightest.x - truth->x(), brightest.y - truth->y()), 6.0);
+      }
+    }
+  }
+}
+
+TEST(SynthMarkerRun, SameSeedSameImagesAndOtherSeedOtherNoise) {
+  // Deterministic in the seed; another seed changes the noise only.
+  synth::MarkerRunOptions options;
+  options.grid_count = {2, 1, 1};
+  const auto a = synth::RenderMarkerRun(options, 5, true);
+  const auto b = synth::RenderMarkerRun(options, 5, true);
+  const auto c = synth::RenderMarkerRun(options, 6, true);
+  ASSERT_TRUE(a.has_value() && b.has_value() && c.has_value());
+  ASSERT_EQ(a->positions.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(cv::norm(a->positions[i].left_image, b->positions[i].left_image, cv::NORM_INF), 0.0);
+    EXPECT_GT(cv::norm(a->positions[i].left_image, c->positions[i].left_image, cv::NORM_INF), 0.0);
+    EXPECT_LT((*a->positions[i].right - *c->positions[i].right).norm(), 0.2);
+  }
+}
+
+TEST(SynthMarkerRun, DetectMarkerFindsABlobsCentreAndRefusesNoneOrOneAtTheBorder) {
+  // A Gaussian spot (sigma 2 px, 180 DN) drawn at a known sub-pixel centre on a shaded
+  // background: found within 0.05 px without noise (what remains: the flanks beyond the window
+  // and 8-bit rounding); with 1 DN of noise within 0.1 px (the noise alone moves the centroid by
+  // about 0.02 px per axis). A flat image: "no marker". A spot cut by the border: refused, not
+  // biased.
+  const Eigen::Vector2d centre(71.37, 52.81);
+  for (const double noise : {0.0, 1.0}) {
+    cv::Mat1b image(120, 160);
+    cv::RNG rng(9);
+    for (int y = 0; y < image.rows; ++y) {
+      for (int x = 0; x < image.cols; ++x) {
+        const double dx = x - centre.x(), dy = y - centre.y();
+        image(y, x) = cv::saturate_cast<std::uint8_t>(30.0 + 0.05 * x +
+                                                      180.0 * std::exp(-(dx * dx + dy * dy) / 8.0) +
+                                                      noise * rng.gaussian(1.0));
+      }
+    }
+    const auto found = synth::DetectMarker(image);
+    ASSERT_TRUE(found.has_value()) << found.error().message;
+    std::printf("Gaussian spot, %.0f DN noise: found %.4f %.4f, true %.4f %.4f\n", noise,
+                found->x(), found->y(), centre.x(), centre.y());
+    EXPECT_LT((*found - centre).norm(), noise > 0.0 ? 0.1 : 0.05);
+  }
+  const auto flat = synth::DetectMarker(cv::Mat1b(120, 160, std::uint8_t{40}));
+  ASSERT_FALSE(flat.has_value());
+  EXPECT_NE(flat.error().message.find("no marker"), std::string::npos) << flat.error().message;
+  cv::Mat1b edge(120, 160, std::uint8_t{30});
+  cv::circle(edge, {2, 60}, 5, cv::Scalar(220), cv::FILLED);
+  const auto cut = synth::DetectMarker(edge);
+  ASSERT_FALSE(cut.has_value());
+  EXPECT_NE(cut.error().message.find("border"), std::string::npos) << cut.error().message;
+}
+
+TEST(SynthMarkerRun, BadOptionsAreRefused) {
+  // A grid reaching into the table, an empty or reversed grid, a marker of no size: an Error.
+  synth::MarkerRunOptions options;
+  options.grid_min.z() = 0.003;
+  EXPECT_FALSE(synth::RenderMarkerRun(options, 1, false).has_value());
+  options = {};
+  options.grid_count[1] = 0;
+  EXPECT_FALSE(options.Validate().has_value());
+  options = {};
+  options.grid_max.x() = 0.1;
+  EXPECT_FALSE(options.Validate().has_value());
+  options = {};
+  options.marker_radius = 0.0;
+  EXPECT_FALSE(options.Validate().has_value());
+  EXPECT_TRUE(synth::MarkerRunOptions{}.Validate().has_value());
 }
 
 }  // namespace

@@ -165,6 +165,46 @@ TEST(StripeSynth, RefusesAFolderInUseUnlessOverwriteIsGiven) {
   EXPECT_EQ(TempFolder::Listing(tmp.path()), "mine");  // no staging folder left beside it
 }
 
+TEST(StripeSynth, MarkerRunWritesTheCsvThatDltReadsAndRefusesBadOptions) {
+  // marker-run: a folder with marker_run.csv (a header, then X,Y,Z,u_left,v_left,u_right,
+  // v_right per position found in both cameras), marker_run.json (the true P_left, P_right and
+  // every position) and two images per position; no staging folder left beside it. Bad
+  // options: exit 2, one line naming the option, nothing written.
+  TempFolder tmp;
+  const fs::path out = tmp / "run";
+  const ToolRun run =
+      Synth("marker-run --out '" + out.string() + "' --seed 2 --grid 2x2x2", tmp.path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(Contains(run.out, "8 marker positions, 8 found in both cameras"));
+  const auto csv = stereo::ReadTextFile(out / "marker_run.csv");
+  ASSERT_TRUE(csv.has_value());
+  EXPECT_TRUE(Contains(*csv, "\nX,Y,Z,u_left,v_left,u_right,v_right\n0.35,-0.15,0.05,"));
+  EXPECT_EQ(Lines(*csv), 2 + 8);
+  const auto json = nlohmann::json::parse(*stereo::ReadTextFile(out / "marker_run.json"));
+  EXPECT_EQ(json["P_left"].size(), 12u);
+  EXPECT_EQ(json["positions"].size(), 8u);
+  EXPECT_EQ(json["rows"].get<int>(), 8);
+  const cv::Mat image =
+      cv::imread((out / json["positions"][7]["right_image"].get<std::string>()).string());
+  EXPECT_EQ(image.cols, 640);
+  EXPECT_EQ(TempFolder::Listing(tmp.path()), "run");
+  const fs::path never = tmp / "never";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--grid 4x4", "--grid"},
+      {"--grid 0x4x3", "grid"},
+      {"--grid-min 0.3,0,0.002", "table"},
+      {"--count 3", "--count"},
+      {"--marker-radius 0.2", "radius"},
+  };
+  for (const auto& [args, named] : cases) {
+    const ToolRun bad = Synth("marker-run --out '" + never.string() + "' " + args, tmp.path());
+    EXPECT_EQ(bad.code, 2) << args << ": " << bad.err;
+    EXPECT_EQ(Lines(bad.err), 1) << args << ": " << bad.err;
+    EXPECT_TRUE(Contains(bad.err, named)) << args << ": " << bad.err;
+    EXPECT_FALSE(fs::exists(never)) << args;
+  }
+}
+
 class SceneViewTest : public ::testing::Test {
  protected:
   void SetUp() override {

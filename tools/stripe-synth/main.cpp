@@ -2,9 +2,11 @@
 //
 //   stripe-synth --out datasets/samples/put-that-there --preset put-that-there --seed 1
 //   stripe-synth --out /tmp/eval-set --seed 1000 --count 200 --noise 3
+//   stripe-synth marker-run --out /tmp/run --seed 1     (marker_run_command.hpp)
 //
 // One scene: --out is the scene folder. With --count K: --out is a dataset folder holding one
-// scene folder per seed (seed-NNNNNN/) and synth.json, the parameters that made it.
+// scene folder per seed (seed-NNNNNN/) and synth.json, the parameters that made it. marker-run:
+// --out is a folder holding the arm's rendered marker run for `stereo-calib dlt --points`.
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 
 #include "common/progress.hpp"
 #include "common/tool.hpp"
+#include "marker_run_command.hpp"
 #include "stereo/file_io.hpp"
 #include "stereo/scene.hpp"
 #include "synth/render.hpp"
@@ -143,6 +146,36 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", a.jobs, "threads for --count (default: all cores)");
   app.add_flag("--overwrite", a.overwrite, "replace an existing scene or dataset folder");
   app.add_flag("--quiet", a.quiet, "no progress bar or summary");
+  tools::MarkerRunArgs marker;
+  std::string grid = "4x4x3";
+  std::vector<double> grid_min, grid_max;
+  auto* marker_run = app.add_subcommand(
+      "marker-run",
+      "Renders the arm's marker run through the rig (--seed, --noise, --shot, --blur, "
+      "--supersample and the rig options apply): a bright sphere at each position of a grid in "
+      "the robot frame, found in each camera's image; writes marker_run.csv for stereo-calib dlt "
+      "--points, marker_run.json (the true cameras) and images/.\n"
+      "  e.g. stripe-synth marker-run --out /tmp/run --seed 1");
+  marker_run->fallthrough();
+  marker_run->add_option("--grid", grid, "positions per axis NXxNYxNZ")->capture_default_str();
+  marker_run->add_option("--grid-min", grid_min, "x,y,z of the first position (m; 0.35,-0.15,0.05)")
+      ->delimiter(',')
+      ->expected(3);
+  marker_run->add_option("--grid-max", grid_max, "x,y,z of the last position (m; 0.65,0.15,0.25)")
+      ->delimiter(',')
+      ->expected(3);
+  marker_run->add_option("--marker-radius", marker.options.marker_radius, "metres")
+      ->capture_default_str();
+  marker_run
+      ->add_option("--marker-radiance", marker.options.marker_radiance,
+                   "the marker's brightness, DN")
+      ->capture_default_str();
+  marker_run
+      ->add_option("--marker-supersample", marker.options.marker_supersample,
+                   "S x S rays per pixel near the marker")
+      ->capture_default_str();
+  marker_run->add_flag(
+      "--no-images", [&marker](std::int64_t) { marker.images = false; }, "do not write images/");
   if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
 
   if (std::sscanf(size.c_str(), "%dx%d", &rig.width, &rig.height) != 2) {
@@ -153,6 +186,29 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 5; ++i) rig.distortion[i] = a.distortion[i];
   }
   if (const auto problem = Validate(a)) return tools::BadInput(kTool, *problem);
+  if (marker_run->parsed()) {
+    for (const char* flag : {"--count", "--preset", "--objects", "--min-objects", "--max-objects",
+                             "--laser", "--dwell", "--jobs", "--stripes", "--stripe-tilt"}) {
+      if (app.count(flag) > 0) {
+        return tools::BadInput(kTool, std::string(flag) + " does not apply to marker-run");
+      }
+    }
+    char extra = 0;
+    auto& count = marker.options.grid_count;
+    if (std::sscanf(grid.c_str(), "%dx%dx%d%c", &count[0], &count[1], &count[2], &extra) != 3) {
+      return tools::BadInput(kTool, "--grid must look like 4x4x3 (got '" + grid + "')");
+    }
+    if (!grid_min.empty()) marker.options.grid_min = {grid_min[0], grid_min[1], grid_min[2]};
+    if (!grid_max.empty()) marker.options.grid_max = {grid_max[0], grid_max[1], grid_max[2]};
+    marker.options.rig = rig;
+    marker.options.imaging = im;
+    marker.out = a.out;
+    marker.seed = a.seed;
+    marker.overwrite = a.overwrite;
+    marker.quiet = a.quiet;
+    marker.command.assign(argv, argv + argc);
+    return tools::RunMarkerRun(marker);
+  }
 
   std::error_code ec;
   if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec)) {

@@ -109,7 +109,8 @@ Layers ShadeCamera(const PinholeCamera& camera, const World& world,
   return layers;
 }
 
-// Sensor: signal + N(0, read^2 + shot_gain * signal), rounded and saturated to 8 bits.
+}  // namespace
+
 cv::Mat1b Expose(const cv::Mat1f& signal, const ImagingOptions& im, cv::RNG& rng) {
   cv::Mat1f noise(signal.size());
   rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
@@ -127,6 +128,8 @@ cv::Mat1b Expose(const cv::Mat1f& signal, const ImagingOptions& im, cv::RNG& rng
   }
   return out;
 }
+
+namespace {
 
 // A colour laser frame: warm room light, a red spot; each channel with its own noise.
 cv::Mat3b ExposeColour(const cv::Mat1f& ambient, const cv::Mat1f* spot, const ImagingOptions& im,

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "stereo/scene.hpp"
@@ -59,5 +60,9 @@ struct RenderedScene {
 
 // Renders every image of `spec` and its truth. Deterministic in spec.seed and the options.
 RenderedScene RenderScene(const SceneSpec& spec, const RenderOptions& options);
+
+// The sensor: signal (DN) + N(0, noise_sigma^2 + shot_gain x signal), rounded and saturated to
+// 8 bits, the noise drawn from `rng`. Every grey image the renderer writes goes through it.
+cv::Mat1b Expose(const cv::Mat1f& signal, const ImagingOptions& imaging, cv::RNG& rng);
 
 }  // namespace synth
