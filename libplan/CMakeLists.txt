@@ -6,6 +6,7 @@ hmi_library(plan
   src/domain.cpp
   src/expand.cpp
   src/knowledge.cpp
+  src/pddl.cpp
   src/planner.cpp
 )
 target_link_libraries(plan PUBLIC stereo::stereo Eigen3::Eigen

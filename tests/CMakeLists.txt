@@ -76,6 +76,7 @@ hmi_add_test(test_dlt SOURCES test_dlt.cpp LIBS stereo::calib stereo::stereo)
 # libplan: knowledge bases, the planner on the paper's examples, and the plan tool end to end.
 hmi_add_test(test_plan_knowledge SOURCES test_plan_knowledge.cpp LIBS plan::plan)
 hmi_add_test(test_plan SOURCES test_plan.cpp LIBS plan::plan)
+hmi_add_test(test_plan_pddl SOURCES test_plan_pddl.cpp LIBS plan::plan)
 hmi_add_test(test_plan_tool SOURCES test_plan_tool.cpp LIBS plan::plan nlohmann_json::nlohmann_json)
 target_compile_definitions(test_plan_tool PRIVATE PLAN_TOOL="$<TARGET_FILE:plan-tool>")
 add_dependencies(test_plan_tool plan-tool)

@@ -105,7 +105,7 @@ actions:
   place:
     slots: { thing: object, destination: location }
     preconditions: [holding(thing)]
-    add: [on-table(thing)]
+    add: [on-table(thing), "at(thing, destination)"]
     delete: [held(thing)]
     subactions:
       - { action: transport, thing: thing, destination: destination }
@@ -121,6 +121,7 @@ actions:
   put-in:
     slots: { thing: object, container: object }
     add: ["in(thing, container)"]
+    delete: [held(thing)]
     subactions:
       - { action: pick, thing: thing }
       - { action: transport, thing: thing, destination: container }
@@ -135,6 +136,8 @@ actions:
       - { action: place, thing: thing, destination: destination }
   pour:
     slots: { thing: object, container: object }
+    add: [on-table(thing)]
+    delete: [held(thing)]
     subactions:
       - { action: pick, thing: thing }
       - { action: transport, thing: thing, destination: container }
@@ -153,9 +156,12 @@ actions:
   give:
     words: [give, hand]
     slots: { thing: object }
+    add: [given(thing)]
+    delete: [held(thing)]
     subactions:
       - { action: pick, thing: thing }
       - { action: hand-over, thing: thing }
+      - { action: release, thing: thing }
   hand-over:
     slots: { thing: object }
     preconditions: [holding(thing)]

@@ -23,6 +23,16 @@ std::string Trim(const std::string& s) {
 
 bool IsLocation(const std::string& value) { return value.rfind("location:", 0) == 0; }
 
+GroundAction Ground(const std::string& name, const ActionTemplate& a,
+                    const std::map<std::string, std::string>& b) {
+  GroundAction g{name, {}};
+  for (const auto& [slot, kind] : a.slots) {
+    const auto it = b.find(slot);
+    g.args.push_back(it == b.end() ? "nothing" : it->second);
+  }
+  return g;
+}
+
 std::string Fixed(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f", v);
@@ -84,7 +94,9 @@ bool Expander::Expand(const ActionTemplate& action, const std::map<std::string, 
   }
   if (!action.primitive.empty()) {
     if (!Leaf(action, b, via)) return false;
+    ground_.push_back(Ground(action.name, action, b));
   } else {
+    ground_.push_back(Ground(action.name + "-start", action, b));
     for (const SubactionCall& call : action.subactions) {
       const ActionTemplate* sub = kb_.plans.Find(call.action);
       HMI_CHECK(sub != nullptr);  // ParsePlanYaml checked every subaction's name
@@ -100,6 +112,12 @@ bool Expander::Expand(const ActionTemplate& action, const std::map<std::string, 
           const auto f = c->plan_fragments.find(call.action);
           if (f == c->plan_fragments.end()) continue;
           if (!Fragment(t->second, *c, *f->second.value, call.action, via)) return false;
+          if (sub->primitive.empty()) {
+            ground_.push_back(Ground(sub->name + "-start", *sub, sb));
+            ground_.push_back(Ground(sub->name + "-end", *sub, sb));
+          } else {
+            ground_.push_back(Ground(sub->name, *sub, sb));
+          }
           Effects(*sub, sb);
           filled = true;
           break;
@@ -107,6 +125,7 @@ bool Expander::Expand(const ActionTemplate& action, const std::map<std::string, 
       }
       if (!filled && !Expand(*sub, sb, via)) return false;
     }
+    ground_.push_back(Ground(action.name + "-end", action, b));
   }
   Effects(action, b);
   return true;

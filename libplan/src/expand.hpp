@@ -39,6 +39,7 @@ class Expander {
   const std::vector<std::string>& notes() const { return notes_; }
   bool learned() const { return learned_; }
   const std::optional<Eigen::Vector3d>& hand() const { return hand_; }
+  const std::vector<GroundAction>& ground() const { return ground_; }
 
  private:
   struct Value {
@@ -71,6 +72,7 @@ class Expander {
   std::map<std::string, Eigen::Vector3d> origin_;  // object centres before the command
   std::optional<Eigen::Vector3d> hand_;
   std::vector<Step> steps_;
+  std::vector<GroundAction> ground_;
   std::vector<std::string> notes_;
   std::string failure_;
   bool learned_ = false;

@@ -272,6 +272,9 @@ Reply Planner::Act(const ActionTemplate& action, const Command& c,
   r.task = action.name;
   r.steps = std::move(expander.steps());
   r.notes = expander.notes();
+  r.ground = expander.ground();
+  r.facts_before = facts_;
+  r.facts_after = expander.facts();
   domain_ = expander.domain();
   facts_ = expander.facts();
   hand_before_last_ = hand_;
@@ -512,6 +515,14 @@ Reply Planner::Answer(const Command& a) {
   }
   // Not an answer: a new command.
   return Run(a, {});
+}
+
+PddlExport ExportPddl(const PlanBase& plans, const Reply& reply) {
+  std::set<std::string> goal;
+  for (const std::string& f : reply.facts_after) {
+    if (!reply.facts_before.count(f)) goal.insert(f);
+  }
+  return ExportPddl(plans, reply.facts_before, goal, reply.ground);
 }
 
 std::string WhyTrace(const Reply& reply) {

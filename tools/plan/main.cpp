@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
       "  e.g. plan --blobs /tmp/ptt.json --say \"put blob:0 location:0.45,0.10,0.0\" "
       "--json /tmp/plan.json",
       kTool};
-  fs::path kb, blobs_file, json_out, learned;
+  fs::path kb, blobs_file, json_out, learned, pddl_out;
   std::vector<std::string> says;
   app.add_option("--kb", kb, "knowledge-base folder (world.yaml, plan.yaml, domain.yaml)");
   app.add_option("--blobs", blobs_file, "stripe-match JSON (its \"blobs\" array)")->required();
@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
                  "a command, deictic words replaced by blob:N / location:x,y,z (repeatable; "
                  "without it, commands are read from stdin)");
   app.add_option("--json", json_out, "write the last reply here (DATASET.md)");
+  app.add_option("--pddl", pddl_out,
+                 "write the last plan as domain.pddl, problem.pddl and plan.pddl into this folder");
   app.add_option("--learned", learned, "file of taught and learned classes (read, then written)");
   if (const int code = tools::Parse(app, argc, argv); code >= 0) return code;
 
@@ -115,6 +117,9 @@ int main(int argc, char** argv) {
       return tools::BadInput(
           kTool, json_out.string() + ": the folder " + folder.string() + " does not exist");
     }
+  }
+  if (!pddl_out.empty() && !fs::is_directory(pddl_out)) {
+    return tools::BadInput(kTool, "--pddl " + pddl_out.string() + ": no such folder");
   }
   const bool kb_given = !kb.empty();
   if (!kb_given) kb = BundledKnowledge();
@@ -169,6 +174,16 @@ int main(int argc, char** argv) {
             stereo::WriteFileAtomically(json_out, ReplyJson(last, planner, said).dump(1) + "\n");
         !w) {
       return tools::BadInput(kTool, w.error().message);
+    }
+  }
+  if (!pddl_out.empty()) {
+    const plan::PddlExport pddl = plan::ExportPddl(planner.Knowledge().plans, last);
+    for (const auto& [name, text] : {std::pair{"domain.pddl", &pddl.domain},
+                                     {"problem.pddl", &pddl.problem},
+                                     {"plan.pddl", &pddl.plan}}) {
+      if (auto w = stereo::WriteFileAtomically(pddl_out / name, *text); !w) {
+        return tools::BadInput(kTool, w.error().message);
+      }
     }
   }
   return tools::kExitOk;

@@ -27,6 +27,7 @@
 #include "plan/command.hpp"
 #include "plan/domain.hpp"
 #include "plan/knowledge.hpp"
+#include "plan/pddl.hpp"
 
 namespace plan {
 
@@ -55,7 +56,14 @@ struct Reply {
   std::optional<std::string> question;  // what the planner needs from the user
   std::vector<std::string> choices;     // answers it can take, when it offers a choice
   std::vector<std::string> notes;       // what changed in the knowledge or the domain
+  // The plan as ground template actions (composites as NAME-start ... NAME-end) and the facts
+  // before and after it: ExportPddl's input.
+  std::vector<GroundAction> ground;
+  std::set<std::string> facts_before, facts_after;
 };
+
+// REPLY's plan as PDDL: the goal is the facts it added.
+PddlExport ExportPddl(const PlanBase& plans, const Reply& reply);
 
 class Planner {
  public:
