@@ -396,3 +396,32 @@ TEST(Planner, WhyTracePrintsEveryParameterSource) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Planner, ANewCommandIsNotTakenForTheAnswerToAQuestion) {
+  // An open question about a kettle; the user changes her mind and gives a command instead.
+  plan::Planner planner = MakePlanner();
+  ASSERT_TRUE(planner.Say("pick the kettle").question.has_value());
+  const plan::Reply r = planner.Say("move blob:3 location:0.30,-0.30,0.0");
+  ASSERT_PLAN(r);
+  EXPECT_EQ(r.task, "move");
+  EXPECT_TRUE(planner.Domain().Find("blob:3", planner.Knowledge().world)->label.empty());
+}
+
+TEST(DomainBase, BlobsComeStraightFromLibstereoSegmentation) {
+  stereo::Blob b;
+  b.id = 7;
+  b.centroid = {0.5, 0.1, 0.03};
+  b.yaw = 0.2;
+  b.size = {0.1, 0.05, 0.06};
+  b.points = 99;
+  const auto blobs = plan::BlobsFromSegmentation({b});
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_EQ(blobs[0].id, 7);
+  EXPECT_TRUE(blobs[0].centroid.isApprox(b.centroid));
+  EXPECT_TRUE(blobs[0].size.isApprox(b.size));
+  EXPECT_DOUBLE_EQ(blobs[0].yaw, 0.2);
+}
+
+}  // namespace

@@ -75,6 +75,12 @@ Expected<std::vector<Blob>> ParseBlobsJson(const std::string& text, const std::s
   return blobs;
 }
 
+std::vector<Blob> BlobsFromSegmentation(const std::vector<stereo::Blob>& blobs) {
+  std::vector<Blob> out;
+  for (const stereo::Blob& b : blobs) out.push_back({b.id, b.centroid, b.yaw, b.size, b.points});
+  return out;
+}
+
 Expected<std::vector<Blob>> ReadBlobsJson(const std::filesystem::path& file) {
   auto text = stereo::ReadTextFile(file);
   if (!text) return text.error();

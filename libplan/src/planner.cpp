@@ -439,6 +439,8 @@ Reply Planner::Answer(const Command& a) {
     return r.kind == Reference::Kind::kBlob ||
            (r.kind == Reference::Kind::kNoun && domain_.Find(r.word, kb_.world));
   };
+  // A new command (a verb with its words) is never taken for an answer.
+  if (!a.arguments.empty() && kb_.plans.ForWord(a.verb)) return Run(a, {});
   if (a.verb == "cancel") {
     Reply r;
     r.task = "cancel";

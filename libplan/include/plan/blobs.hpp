@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "stereo/expected.hpp"
+#include "stereo/segmentation.hpp"
 
 namespace plan {
 
@@ -29,6 +30,9 @@ struct Blob {
 // Parses the "blobs" array of a stripe-match result (or any JSON object holding one); `source`
 // names the text in messages. Ids must be unique, numbers finite, sizes non-negative.
 Expected<std::vector<Blob>> ParseBlobsJson(const std::string& text, const std::string& source);
+
+// The blobs of libstereo's segmentation (stereo/segmentation.hpp), taken as they are.
+std::vector<Blob> BlobsFromSegmentation(const std::vector<stereo::Blob>& blobs);
 
 // Reads FILE and parses it as above.
 Expected<std::vector<Blob>> ReadBlobsJson(const std::filesystem::path& file);
