@@ -139,6 +139,7 @@ TEST(Planner, MyCupReplacesTheBlobAndPlansWithItsOwnDimensions) {
   ASSERT_PLAN(r);
   const plan::Step reach = Only(Via(r, "reach"));
   EXPECT_EQ(reach.object, "my-cup");
+  EXPECT_EQ(reach.object_id, "blob:2");
   const Eigen::Vector3d handle = World(b.centroid, b.yaw, {0.09 / 2 - 0.01, 0.0, 0.2 * 0.11 / 2});
   EXPECT_TRUE(reach.target->isApprox(handle, 1e-9)) << reach.target->transpose();
   EXPECT_TRUE(Contains(reach.why.at("target").detail, "dimensions of my-cup"));

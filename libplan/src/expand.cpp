@@ -140,6 +140,7 @@ bool Expander::Fragment(const std::string& id, const ObjectClass& from,
     Step s;
     s.action = f.primitive;
     s.object = o.Name(kb_.world);
+    s.object_id = id;
     s.via = via;
     s.via.push_back(slot + " (plan fragment of " + from.name + ")");
     if (bound_why_.count(id)) s.why["object"] = bound_why_[id];
@@ -430,6 +431,7 @@ bool Expander::Leaf(const ActionTemplate& action, const std::map<std::string, st
   if (const auto t = b.find("thing"); t != b.end() && !IsLocation(t->second)) {
     id = t->second;
     s.object = Object(id).Name(kb_.world);
+    s.object_id = id;
     if (bound_why_.count(id)) s.why["object"] = bound_why_[id];
   }
   for (const auto& [param, source] : action.params) {

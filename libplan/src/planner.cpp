@@ -83,7 +83,7 @@ Reply Planner::Say(const std::string& text) {
 Reply Planner::Run(const Command& c, const std::map<std::string, std::string>& filled) {
   const auto& w = c.words;
   if (c.verb == "load" && w.size() == 2) return Load(SecondWord(c.text));
-  if (c.verb == "grasp-failed" || (Has(w, "nothing") && Has(w, "held"))) return GraspFailed(c);
+  if (c.verb == "grasp-failed" || (Has(w, "nothing") && Has(w, "held"))) return GraspFailed();
   // "blob:2 moved to location:..." / "blob:2 is at location:...": the world changed.
   if ((Has(w, "moved") || (w.size() >= 2 && (w[1] == "at" || w[1] == "is") && Has(w, "at"))) &&
       domain_.Find(c.verb, kb_.world)) {
@@ -371,8 +371,7 @@ Reply Planner::Load(const std::filesystem::path& file) {
   return r;
 }
 
-Reply Planner::GraspFailed(const Command& c) {
-  (void)c;
+Reply Planner::GraspFailed() {
   const std::string id = last_grasped_;
   if (!last_command_ || id.empty()) {
     return Ask("Which grasp failed? The last plan grasped nothing.");
@@ -491,8 +490,7 @@ Reply Planner::Answer(const Command& a) {
       r.notes.insert(r.notes.begin(), taught.notes.begin(), taught.notes.end());
       return r;
     }
-  } else if (const ActionTemplate* action = kb_.plans.ForWord(pending.verb)) {
-    (void)action;
+  } else {
     const Reference* r = nullptr;
     const bool wants_location =
         std::any_of(kb_.plans.actions.begin(), kb_.plans.actions.end(), [&](const auto& kv) {

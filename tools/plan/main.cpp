@@ -59,6 +59,7 @@ nlohmann::json ReplyJson(const plan::Reply& reply, const plan::Planner& planner,
   for (const plan::Step& s : reply.steps) {
     nlohmann::json step = {{"action", s.action}, {"constraints", s.constraints}, {"via", s.via}};
     step["object"] = s.object.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.object);
+    step["object_id"] = s.object_id.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.object_id);
     if (s.target) step["target"] = Vec(*s.target);
     if (s.width) step["width"] = *s.width;
     if (s.force) step["force"] = *s.force;

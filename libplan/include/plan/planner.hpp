@@ -39,8 +39,9 @@ struct Why {
 
 // One arm primitive.
 struct Step {
-  std::string action;                     // move-to | open-gripper | close-gripper | transport
-  std::string object;                     // the object acted on ("blob:2", "my-cup"), or ""
+  std::string action;     // move-to | open-gripper | close-gripper | transport
+  std::string object;     // the object acted on as the planner names it ("blob:2", "my-cup")
+  std::string object_id;  // its DomainBase id ("blob:2"), or ""
   std::optional<Eigen::Vector3d> target;  // gripper position, world metres
   std::optional<double> width;            // gripper opening, metres
   std::optional<double> force;            // close-gripper: stop at this force, newtons
@@ -86,7 +87,7 @@ class Planner {
   Reply Teach(const std::string& noun, const std::string& parent, const std::string& said);
   Reply Load(const std::filesystem::path& file);
   Reply Answer(const Command& answer);
-  Reply GraspFailed(const Command& command);
+  Reply GraspFailed();
   Reply Moved(const std::string& id, const Eigen::Vector3d& point, const std::string& said);
   Reply Ask(std::string question, std::vector<std::string> choices = {});
   std::optional<Reply> Resolve(const Reference& ref, const std::string& slot,
