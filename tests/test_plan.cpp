@@ -426,3 +426,26 @@ TEST(DomainBase, BlobsComeStraightFromLibstereoSegmentation) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Planner, PutThatThereUnboundAsksForTheThingThenThePlace) {
+  // Paper, "Experiments": put [that] [there] with neither gesture bound; an answer that does
+  // not fit the question repeats it.
+  plan::Planner planner = MakePlanner();
+  const plan::Reply what = planner.Say("put that there");
+  ASSERT_TRUE(what.question.has_value());
+  EXPECT_TRUE(Contains(*what.question, "What should I put"));
+  const plan::Reply again = planner.Say("location:0.30,0.10,0.0");
+  ASSERT_TRUE(again.question.has_value());
+  EXPECT_TRUE(Contains(*again.question, "does not answer my question. What should I put"));
+  const plan::Reply where = planner.Say("blob:0");
+  ASSERT_TRUE(where.question.has_value());
+  EXPECT_TRUE(Contains(*where.question, "Where should I put it"));
+  const plan::Reply put = planner.Say("location:0.30,0.10,0.0");
+  ASSERT_PLAN(put);
+  EXPECT_EQ(put.task, "put");
+  EXPECT_EQ(put.steps.front().object, "blob:0");
+}
+
+}  // namespace

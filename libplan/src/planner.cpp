@@ -54,6 +54,10 @@ Reply Planner::Ask(std::string question, std::vector<std::string> choices) {
   r.task = pending_command_ ? pending_command_->verb : "";
   r.question = std::move(question);
   r.choices = std::move(choices);
+  if (pending_command_) {
+    pending_question_ = *r.question;
+    pending_choices_ = r.choices;
+  }
   return r;
 }
 
@@ -209,9 +213,13 @@ Reply Planner::Act(const ActionTemplate& action, const Command& c,
       }
       if (kind == SlotKind::kObject) break;
     }
-    // A location word no gesture bound ("there") leaves the location to be asked for.
-    if (pick >= 0 &&
-        !(kind == SlotKind::kLocation && c.arguments[pick].kind == Reference::Kind::kUnbound)) {
+    // A deictic word no gesture bound ("that", "there") leaves its slot to be asked for, in
+    // slot order: the thing first, then where.
+    if (pick >= 0 && c.arguments[pick].kind == Reference::Kind::kUnbound) {
+      used[pick] = true;
+      pick = -1;
+    }
+    if (pick >= 0) {
       used[pick] = true;
       filled[slot] = c.arguments[pick].kind == Reference::Kind::kLocation
                          ? c.arguments[pick].word
@@ -513,8 +521,15 @@ Reply Planner::Answer(const Command& a) {
       return Run(pending, filled);
     }
   }
-  // Not an answer: a new command.
-  return Run(a, {});
+  // Not an answer. A command verb starts a new command; anything else repeats the question.
+  if (kb_.plans.ForWord(a.verb) || a.verb == "go" || a.verb == "load" || Has(a.words, "is")) {
+    return Run(a, {});
+  }
+  pending_command_ = pending;
+  pending_filled_ = filled;
+  pending_slot_ = slot;
+  return Ask("'" + a.text + "' does not answer my question. " + pending_question_,
+             pending_choices_);
 }
 
 PddlExport ExportPddl(const PlanBase& plans, const Reply& reply) {

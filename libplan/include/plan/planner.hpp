@@ -112,6 +112,8 @@ class Planner {
   // The open question.
   std::optional<Command> pending_command_;
   std::map<std::string, std::string> pending_filled_;
+  std::string pending_question_;
+  std::vector<std::string> pending_choices_;
   std::string pending_slot_;  // slot the answer fills, or "noun:WORD", "identify:NOUN", "grasp"
 };
 
