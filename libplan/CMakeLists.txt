@@ -6,6 +6,7 @@ hmi_library(plan
   src/domain.cpp
   src/expand.cpp
   src/knowledge.cpp
+  src/learned.cpp
   src/pddl.cpp
   src/planner.cpp
 )
