@@ -19,6 +19,8 @@
 // or before each right rank. Every pair of a band's best chain earns the band's rows as votes;
 // pairs are then taken by most votes (then least penalty) into an at most one-to-one set.
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <numeric>
 
 #include "match_internal.hpp"
@@ -87,8 +89,7 @@ class BandVoter {
       cuts_.push_back(l.lo);
       cuts_.push_back(l.hi + 1);
     }
-    std::sort(cuts_.begin(), cuts_.end());
-    cuts_.erase(std::unique(cuts_.begin(), cuts_.end()), cuts_.end());
+    SortUnique(cuts_);
     starts_.clear();
     for (std::size_t k = 0; k + 1 < cuts_.size(); ++k) {
       if (starts_.empty() || cuts_[k] >= starts_.back() + step) starts_.push_back(cuts_[k]);
@@ -99,16 +100,12 @@ class BandVoter {
         const auto next = std::lower_bound(starts_.begin(), starts_.begin() + kept, l.lo);
         if (next == starts_.begin() + kept || *next > l.hi) starts_.push_back(l.lo);
       }
-      std::sort(starts_.begin(), starts_.end());
-      starts_.erase(std::unique(starts_.begin(), starts_.end()), starts_.end());
+      SortUnique(starts_);
     }
     starts_.push_back(cuts_.back());  // the end of the last band
     // Sweep the band starts with the candidates sorted by first shared row: `active_` holds
     // those whose shared rows contain the current start.
-    by_lo_.assign(component.begin(), component.end());
-    std::sort(by_lo_.begin(), by_lo_.end(), [](const Live& a, const Live& b) {
-      return a.lo < b.lo || (a.lo == b.lo && a.candidate < b.candidate);
-    });
+    SortByLo(component);
     active_.clear();
     std::size_t next = 0;
     const int bands = static_cast<int>(starts_.size()) - 1;
@@ -144,6 +141,54 @@ class BandVoter {
       rank_of[keys_[k].second] = static_cast<int>(k) + 1;
     }
     return static_cast<int>(ids.size());
+  }
+
+  // Rows are image rows: a component's span a few hundred. Sorting them through a bitmap or a
+  // count per row costs no comparisons, whose outcomes a branch predictor cannot guess.
+  static constexpr long kRowsByCounting = 1 << 14;
+
+  // `values` sorted, repeats dropped.
+  void SortUnique(std::vector<int>& values) {
+    if (values.empty()) return;
+    const auto [least, most] = std::minmax_element(values.begin(), values.end());
+    const int lo = *least;
+    const long span = static_cast<long>(*most) - lo + 1;
+    if (span > kRowsByCounting) {
+      std::sort(values.begin(), values.end());
+      values.erase(std::unique(values.begin(), values.end()), values.end());
+      return;
+    }
+    bits_.assign(static_cast<std::size_t>(span + 63) / 64, 0);
+    for (const int v : values) bits_[(v - lo) >> 6] |= std::uint64_t{1} << ((v - lo) & 63);
+    values.clear();
+    for (std::size_t w = 0; w < bits_.size(); ++w) {
+      for (std::uint64_t b = bits_[w]; b != 0; b &= b - 1) {
+        values.push_back(lo + static_cast<int>(64 * w) + std::countr_zero(b));
+      }
+    }
+  }
+
+  // by_lo_: the component's candidates by first shared row, then candidate (the component
+  // comes in candidate order, and the count sort keeps it).
+  void SortByLo(std::span<const Live> component) {
+    by_lo_.assign(component.begin(), component.end());
+    if (component.empty()) return;
+    int lo = component.front().lo, hi = lo;
+    for (const Live& l : component) lo = std::min(lo, l.lo), hi = std::max(hi, l.lo);
+    const long span = static_cast<long>(hi) - lo + 1;
+    const bool in_order =
+        std::is_sorted(component.begin(), component.end(),
+                       [](const Live& a, const Live& b) { return a.candidate < b.candidate; });
+    if (span > kRowsByCounting || !in_order) {
+      std::sort(by_lo_.begin(), by_lo_.end(), [](const Live& a, const Live& b) {
+        return a.lo < b.lo || (a.lo == b.lo && a.candidate < b.candidate);
+      });
+      return;
+    }
+    counts_.assign(static_cast<std::size_t>(span) + 1, 0);
+    for (const Live& l : component) ++counts_[l.lo - lo + 1];
+    for (std::size_t r = 1; r < counts_.size(); ++r) counts_[r] += counts_[r - 1];
+    for (const Live& l : component) by_lo_[counts_[l.lo - lo]++] = l;
   }
 
   void VoteInBand(int y, int rows) {
@@ -204,6 +249,8 @@ class BandVoter {
   std::vector<int> cuts_, starts_, band_, left_ids_, right_ids_, bucket_;
   std::vector<Live> by_lo_, active_;
   std::vector<std::pair<float, int>> keys_;
+  std::vector<std::uint64_t> bits_;
+  std::vector<int> counts_;
   PrefixBest best_;
 };
 
