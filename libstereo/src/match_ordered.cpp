@@ -20,6 +20,7 @@
 // pairs are then taken by most votes (then least penalty) into an at most one-to-one set.
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 
@@ -305,13 +306,38 @@ std::vector<SegmentPair> OrderedMatch(std::span<const SegmentSummary> left,
   for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
     if (votes[k] > 0.0) voted.push_back(k);
   }
-  std::sort(voted.begin(), voted.end(), [&](int a, int c) {
+  // Most votes first, then least penalty, then lower index. Votes are counts of rows: when
+  // they are small whole numbers, a count sort by votes (stable, so indices stay increasing)
+  // and an insertion sort by penalty within each vote count, which holds a few candidates.
+  auto before = [&](int a, int c) {
     if (votes[a] != votes[c]) return votes[a] > votes[c];
     if (candidates[a].penalty != candidates[c].penalty) {
       return candidates[a].penalty < candidates[c].penalty;
     }
     return a < c;
+  };
+  constexpr double kMostVotesByCounting = 1 << 16;
+  const bool countable = std::all_of(voted.begin(), voted.end(), [&](int k) {
+    return votes[k] <= kMostVotesByCounting && votes[k] == std::floor(votes[k]);
   });
+  if (countable && !voted.empty()) {
+    int most = 0;
+    for (const int k : voted) most = std::max(most, static_cast<int>(votes[k]));
+    std::vector<int> first(static_cast<std::size_t>(most) + 2, 0);  // by most - votes
+    for (const int k : voted) ++first[most - static_cast<int>(votes[k]) + 1];
+    for (std::size_t v = 1; v < first.size(); ++v) first[v] += first[v - 1];
+    std::vector<int> by_votes(voted.size());
+    for (const int k : voted) by_votes[first[most - static_cast<int>(votes[k])]++] = k;
+    for (std::size_t i = 1; i < by_votes.size(); ++i) {
+      const int item = by_votes[i];
+      std::size_t j = i;
+      for (; j > 0 && before(item, by_votes[j - 1]); --j) by_votes[j] = by_votes[j - 1];
+      by_votes[j] = item;
+    }
+    voted.swap(by_votes);
+  } else {
+    std::sort(voted.begin(), voted.end(), before);
+  }
   std::vector<SegmentPair> pairs;
   if (uniqueness == Uniqueness::kSegment) {
     std::vector<char> left_taken(left.size(), 0), right_taken(right.size(), 0);
