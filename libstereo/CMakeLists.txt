@@ -2,6 +2,7 @@
 hmi_library(stereo
   src/camera.cpp
   src/file_io.cpp
+  src/laser.cpp
   src/match.cpp
   src/match_assignment.cpp
   src/match_candidates.cpp

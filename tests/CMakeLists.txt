@@ -52,6 +52,7 @@ hmi_add_test(test_triangulate SOURCES test_triangulate.cpp LIBS stereo::stereo s
 foreach(suite test_match test_match_candidates test_match_accuracy test_match_pieces)
   hmi_add_test(${suite} SOURCES ${suite}.cpp LIBS stereo::stereo synth::synth)
 endforeach()
+hmi_add_test(test_laser SOURCES test_laser.cpp LIBS stereo::stereo synth::synth opencv_imgproc)
 hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::synth opencv_core)
 hmi_add_test(test_perception_input SOURCES test_perception_input.cpp

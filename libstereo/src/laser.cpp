@@ -1,0 +1,292 @@
+#include "stereo/laser.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "stereo/triangulate.hpp"
+
+namespace stereo {
+namespace {
+
+constexpr double kMadToSigma = 1.4826;  // sigma of a Gaussian over its median absolute deviation
+constexpr int kSaturatedDn = 250;       // an 8-bit value this high may be clipped
+
+std::string Num(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f", value);
+  return text;
+}
+
+double Median(std::vector<float>& values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+Expected<void> CheckImages(const cv::Mat& off, const cv::Mat& on, const SpotOptions& options) {
+  if (off.empty() || on.empty())
+    return Unexpected(std::string("laser spot: the ") + (off.empty() ? "off" : "on") +
+                      " image is empty");
+  if (off.depth() != CV_8U || on.depth() != CV_8U)
+    return Unexpected("laser spot: the images must be 8-bit");
+  if (off.size() != on.size())
+    return Unexpected("laser spot: the off image is " + std::to_string(off.cols) + "x" +
+                      std::to_string(off.rows) + " but the on image " + std::to_string(on.cols) +
+                      "x" + std::to_string(on.rows));
+  if (off.channels() != on.channels())
+    return Unexpected("laser spot: the off and on images differ in channels");
+  if (off.channels() != 1 && options.colour_channel >= off.channels())
+    return Unexpected("laser spot: colour_channel " + std::to_string(options.colour_channel) +
+                      " but the images have " + std::to_string(off.channels()) + " channels");
+  return {};
+}
+
+cv::Mat1b Channel(const cv::Mat& image, int channel) {
+  if (image.channels() == 1) return image;
+  cv::Mat1b out;
+  cv::extractChannel(image, out, channel);
+  return out;
+}
+
+// g = median(on / off) over a grid of well-exposed, unsaturated pixels (the spot is a tiny
+// fraction of them); 1 when too few. Pixels are selected on o + n, not on one frame alone,
+// which would favour pixels that its noise pushed up.
+double EstimateGain(const cv::Mat1b& off, const cv::Mat1b& on, const SpotOptions& options) {
+  std::vector<float> ratios;
+  ratios.reserve(static_cast<std::size_t>(off.rows / 4 + 1) *
+                 static_cast<std::size_t>(off.cols / 4 + 1));
+  for (int y = 0; y < off.rows; y += 4) {
+    const std::uint8_t* o = off.ptr(y);
+    const std::uint8_t* n = on.ptr(y);
+    for (int x = 0; x < off.cols; x += 4) {
+      if (o[x] + n[x] >= 2.0 * options.gain_min_level_dn && o[x] > 0 && o[x] < kSaturatedDn &&
+          n[x] < kSaturatedDn)
+        ratios.push_back(static_cast<float>(n[x]) / static_cast<float>(o[x]));
+    }
+  }
+  if (ratios.size() < 50) return 1.0;
+  return Median(ratios);
+}
+
+struct Candidate {
+  int label = 0;
+  int area = 0;
+  cv::Rect box;
+  double peak = 0.0;
+  double compactness = 0.0;
+  bool shape_ok = false;
+  bool strong = false;
+};
+
+}  // namespace
+
+Expected<void> SpotOptions::Validate() const {
+  if (colour_channel < 0 || colour_channel > 3)
+    return Unexpected("SpotOptions: colour_channel must be 0..3");
+  if (!(threshold_mads > 0.0)) return Unexpected("SpotOptions: threshold_mads must be > 0");
+  if (!(min_threshold_dn >= 0.0)) return Unexpected("SpotOptions: min_threshold_dn must be >= 0");
+  if (!(min_peak_contrast_dn >= 0.0))
+    return Unexpected("SpotOptions: min_peak_contrast_dn must be >= 0");
+  if (!(min_peak_snr >= 0.0)) return Unexpected("SpotOptions: min_peak_snr must be >= 0");
+  if (min_area_px < 1 || max_area_px < min_area_px)
+    return Unexpected("SpotOptions: need 1 <= min_area_px <= max_area_px");
+  if (!(min_compactness >= 0.0 && min_compactness <= 1.0))
+    return Unexpected("SpotOptions: min_compactness must be in 0..1");
+  if (!(gain_min_level_dn >= 1.0 && gain_min_level_dn < 250.0))
+    return Unexpected("SpotOptions: gain_min_level_dn must be in 1..250");
+  return {};
+}
+
+Expected<SpotDetection> DetectSpot(const cv::Mat& off_image, const cv::Mat& on_image,
+                                   const SpotOptions& options) {
+  if (auto valid = options.Validate(); !valid) return valid.error();
+  if (auto checked = CheckImages(off_image, on_image, options); !checked) return checked.error();
+  const cv::Mat1b off = Channel(off_image, options.colour_channel);
+  const cv::Mat1b on = Channel(on_image, options.colour_channel);
+
+  SpotDetection result;
+  result.gain = EstimateGain(off, on, options);
+
+  // d = on - g * dilate(off): a moved edge of the off frame is covered by its 3x3 maximum.
+  cv::Mat1b off_reference = off;
+  if (options.tolerate_shift) cv::dilate(off, off_reference, cv::Mat());
+  cv::Mat1f difference;
+  on.convertTo(difference, CV_32F);
+  cv::Mat1f off_scaled;
+  off_reference.convertTo(off_scaled, CV_32F, result.gain);
+  difference -= off_scaled;
+  // Where the off frame is saturated (a glint, a white surface) nothing can be seen: d = 0 there.
+  difference.setTo(0.0f, off_reference >= kSaturatedDn);
+
+  // Robust noise: median and MAD of d over a grid (the spot is a tiny fraction of it).
+  std::vector<float> samples;
+  samples.reserve(static_cast<std::size_t>(difference.rows / 3 + 1) *
+                  static_cast<std::size_t>(difference.cols / 3 + 1));
+  for (int y = 0; y < difference.rows; y += 3) {
+    const float* row = difference.ptr<float>(y);
+    for (int x = 0; x < difference.cols; x += 3) samples.push_back(row[x]);
+  }
+  const double median = Median(samples);
+  for (float& s : samples) s = static_cast<float>(std::abs(s - median));
+  const double sigma = kMadToSigma * Median(samples);
+  result.noise_dn = sigma;
+  result.threshold_dn = std::max(options.min_threshold_dn, median + options.threshold_mads * sigma);
+
+  cv::Mat1b mask = difference > result.threshold_dn;
+  cv::Mat1i labels;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  result.candidates = count - 1;
+
+  // Validation: area, compactness, peak contrast (in DN and in noise sigmas).
+  const double sigma_floor = std::max(sigma, 0.5);
+  std::vector<Candidate> candidates;
+  for (int label = 1; label < count; ++label) {
+    Candidate c;
+    c.label = label;
+    c.area = stats.at<int>(label, cv::CC_STAT_AREA);
+    c.box =
+        cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                 stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    for (int y = c.box.y; y < c.box.y + c.box.height; ++y) {
+      const int* l = labels.ptr<int>(y);
+      const float* d = difference.ptr<float>(y);
+      for (int x = c.box.x; x < c.box.x + c.box.width; ++x)
+        if (l[x] == label) c.peak = std::max(c.peak, static_cast<double>(d[x]) - median);
+    }
+    const double side = std::max(c.box.width, c.box.height);
+    c.compactness = c.area / (std::numbers::pi * side * side / 4.0);
+    c.shape_ok = c.area >= options.min_area_px && c.area <= options.max_area_px &&
+                 c.compactness >= options.min_compactness;
+    c.strong =
+        c.peak >= options.min_peak_contrast_dn && c.peak / sigma_floor >= options.min_peak_snr;
+    result.peak_contrast_dn = std::max(result.peak_contrast_dn, c.peak);
+    candidates.push_back(c);
+  }
+
+  std::vector<const Candidate*> spots;
+  int weak = 0;
+  int misshapen = 0;
+  for (const Candidate& c : candidates) {
+    if (c.shape_ok && c.strong) {
+      spots.push_back(&c);
+    } else if (c.area >= options.min_area_px && !c.strong) {
+      ++weak;
+    } else if (c.strong) {
+      ++misshapen;
+    }
+  }
+  if (spots.size() > 1) {
+    result.reason = "two spots: " + std::to_string(spots.size()) + " candidates pass validation";
+    return result;
+  }
+  if (spots.empty()) {
+    if (misshapen > 0) {
+      result.reason = "no spot: " + std::to_string(misshapen) +
+                      " bright candidate(s) of the wrong area or shape";
+    } else if (weak > 0) {
+      result.reason = "spot too weak: peak contrast " + Num(result.peak_contrast_dn) +
+                      " DN, needs " + Num(options.min_peak_contrast_dn) + " DN and " +
+                      Num(options.min_peak_snr) + " noise sigmas";
+    } else {
+      result.reason = "no spot: nothing above the threshold of " + Num(result.threshold_dn) + " DN";
+    }
+    return result;
+  }
+
+  // Centre: on - g * off weighted by (value - threshold / 2) over the spot grown by one pixel.
+  const Candidate& spot = *spots.front();
+  const cv::Rect window =
+      (spot.box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, on.cols, on.rows);
+  cv::Mat1b grown;
+  cv::dilate(labels(window) == spot.label, grown, cv::Mat());
+  const double floor = median + result.threshold_dn / 2.0;
+  double sum_w = 0.0;
+  double sum_x = 0.0;
+  double sum_y = 0.0;
+  for (int y = 0; y < window.height; ++y) {
+    const std::uint8_t* g = grown.ptr(y);
+    const std::uint8_t* n = on.ptr(window.y + y);
+    const std::uint8_t* o = off.ptr(window.y + y);
+    for (int x = 0; x < window.width; ++x) {
+      if (!g[x]) continue;
+      const double w = n[window.x + x] - result.gain * o[window.x + x] - floor;
+      if (w <= 0.0) continue;
+      sum_w += w;
+      sum_x += w * (window.x + x);
+      sum_y += w * (window.y + y);
+    }
+  }
+  if (!(sum_w > 0.0)) {
+    result.reason = "spot too weak: no positive difference at the candidate";
+    return result;
+  }
+  result.pixel = Eigen::Vector2d(sum_x / sum_w, sum_y / sum_w);
+  result.area_px = spot.area;
+  const double snr = spot.peak / sigma_floor;
+  const double snr_term =
+      1.0 - std::exp(-(snr - options.min_peak_snr) / std::max(options.min_peak_snr, 1.0));
+  result.confidence = std::clamp(snr_term * std::min(1.0, spot.compactness / 0.6), 0.0, 1.0);
+  return result;
+}
+
+double EpipolarDistance(const Matrix34d& P_left, const Eigen::Vector2d& pixel_left,
+                        const Matrix34d& P_right, const Eigen::Vector2d& pixel_right) {
+  // F = [e_r]x P_r P_l^+, e_r = P_r C_l, P_l^+ = P_l^T (P_l P_l^T)^-1.
+  const Eigen::Vector3d centre_left = CameraCentre(P_left);
+  const Eigen::Vector3d e_right = P_right * centre_left.homogeneous();
+  Eigen::Matrix3d e_cross;
+  e_cross << 0, -e_right.z(), e_right.y(), e_right.z(), 0, -e_right.x(), -e_right.y(), e_right.x(),
+      0;
+  const Eigen::Matrix<double, 4, 3> pinv_left =
+      P_left.transpose() * (P_left * P_left.transpose()).inverse();
+  const Eigen::Matrix3d F = e_cross * P_right * pinv_left;
+  const Eigen::Vector3d line = F * pixel_left.homogeneous();
+  const double norm = std::hypot(line.x(), line.y());
+  if (!(norm > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::abs(pixel_right.homogeneous().dot(line)) / norm;
+}
+
+Expected<StereoSpot> DetectSpotStereo(const LaserFrame& frame, const Matrix34d& P_left,
+                                      const Matrix34d& P_right, const StereoSpotOptions& options) {
+  if (!(options.epipolar_tolerance_px > 0.0))
+    return Unexpected("StereoSpotOptions: epipolar_tolerance_px must be > 0");
+  auto left = DetectSpot(frame.pointer_off.left, frame.pointer_on.left, options.spot);
+  if (!left) return Unexpected("left " + left.error().message);
+  auto right = DetectSpot(frame.pointer_off.right, frame.pointer_on.right, options.spot);
+  if (!right) return Unexpected("right " + right.error().message);
+
+  StereoSpot result;
+  result.left = std::move(*left);
+  result.right = std::move(*right);
+  if (!result.left.pixel || !result.right.pixel) {
+    result.reason =
+        !result.left.pixel ? "left: " + result.left.reason : "right: " + result.right.reason;
+    return result;
+  }
+  result.epipolar_error_px =
+      EpipolarDistance(P_left, *result.left.pixel, P_right, *result.right.pixel);
+  if (!(result.epipolar_error_px <= options.epipolar_tolerance_px)) {
+    result.reason = "epipolar: the spots are " + Num(result.epipolar_error_px) +
+                    " px off each other's epipolar line (tolerance " +
+                    Num(options.epipolar_tolerance_px) + " px)";
+    return result;
+  }
+  auto point =
+      TriangulatePoint(P_left, *result.left.pixel, P_right, *result.right.pixel, options.refine);
+  if (!point) {
+    result.reason = "triangulation: " + point.error().message;
+    return result;
+  }
+  result.point_in_world = point->point_in_world;
+  result.reprojection_error_px = point->reprojection_error_px;
+  result.confidence = std::min(result.left.confidence, result.right.confidence);
+  return result;
+}
+
+}  // namespace stereo
