@@ -53,6 +53,9 @@ foreach(suite test_match test_match_candidates test_match_accuracy test_match_pi
   hmi_add_test(${suite} SOURCES ${suite}.cpp LIBS stereo::stereo synth::synth)
 endforeach()
 hmi_add_test(test_laser SOURCES test_laser.cpp LIBS stereo::stereo synth::synth opencv_imgproc)
+hmi_add_test(test_laser_tool SOURCES test_laser_tool.cpp LIBS stereo::stereo synth::synth nlohmann_json::nlohmann_json)
+target_compile_definitions(test_laser_tool PRIVATE LASER_SPOT="$<TARGET_FILE:laser-spot>")
+add_dependencies(test_laser_tool laser-spot)
 hmi_add_test(test_perception SOURCES test_perception.cpp LIBS stereo::stereo synth::synth)
 hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::synth opencv_core)
 hmi_add_test(test_perception_input SOURCES test_perception_input.cpp

@@ -27,6 +27,7 @@ find_package(Threads REQUIRED)
 hmi_add_tool(stripe-synth synth::synth stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
 target_sources(stripe-synth PRIVATE stripe-synth/marker_run_command.cpp)
 hmi_add_tool(scene-view stereo::stereo opencv_imgproc opencv_imgcodecs)
+hmi_add_tool(laser-spot stereo::stereo opencv_imgproc nlohmann_json::nlohmann_json)
 hmi_add_tool(stripe-match stereo::stereo point_cloud_io opencv_imgproc opencv_imgcodecs
   nlohmann_json::nlohmann_json)
 hmi_add_tool(stripe-eval stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
