@@ -115,10 +115,7 @@ Expected<SpotDetection> DetectSpot(const cv::Mat& off_image, const cv::Mat& on_i
   cv::Mat1b off_reference = off;
   if (options.tolerate_shift) cv::dilate(off, off_reference, cv::Mat());
   cv::Mat1f difference;
-  on.convertTo(difference, CV_32F);
-  cv::Mat1f off_scaled;
-  off_reference.convertTo(off_scaled, CV_32F, result.gain);
-  difference -= off_scaled;
+  cv::addWeighted(on, 1.0, off_reference, -result.gain, 0.0, difference, CV_32F);
   // Where the off frame is saturated (a glint, a white surface) nothing can be seen: d = 0 there.
   difference.setTo(0.0f, off_reference >= kSaturatedDn);
 
@@ -136,11 +133,25 @@ Expected<SpotDetection> DetectSpot(const cv::Mat& off_image, const cv::Mat& on_i
   result.noise_dn = sigma;
   result.threshold_dn = std::max(options.min_threshold_dn, median + options.threshold_mads * sigma);
 
-  cv::Mat1b mask = difference > result.threshold_dn;
-  cv::Mat1i labels;
+  // Components only inside the box around the pixels above the threshold (usually tiny); labels
+  // and stats in full-image coordinates.
+  const cv::Mat1b mask = difference > result.threshold_dn;
+  cv::Mat1i labels(mask.size(), 0);
   cv::Mat stats;
-  cv::Mat centroids;
-  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int count = 1;
+  if (cv::countNonZero(mask) > 0) {
+    std::vector<cv::Point> above;
+    cv::findNonZero(mask, above);
+    const cv::Rect box = cv::boundingRect(above);
+    cv::Mat1i box_labels;
+    cv::Mat centroids;
+    count = cv::connectedComponentsWithStats(mask(box), box_labels, stats, centroids, 8, CV_32S);
+    box_labels.copyTo(labels(box));
+    for (int label = 1; label < count; ++label) {
+      stats.at<int>(label, cv::CC_STAT_LEFT) += box.x;
+      stats.at<int>(label, cv::CC_STAT_TOP) += box.y;
+    }
+  }
   result.candidates = count - 1;
 
   // Validation: area, compactness, peak contrast (in DN and in noise sigmas).
