@@ -145,6 +145,8 @@ TEST(LaserSpot, RobustToGainChangeBetweenFrames) {
   ASSERT_GE(f, 0);
   const auto base = DetectEdited(r, f, [](cv::Mat&, cv::Mat&) {});
   ASSERT_TRUE(base.pixel) << base.reason;
+  // The renderer's own jitter: each frame's gain within +-3 %, so their ratio within 0.94..1.06.
+  EXPECT_NEAR(base.gain, 1.0, 0.062);
   for (double gain : {0.85, 1.15}) {
     const auto spot =
         DetectEdited(r, f, [&](cv::Mat&, cv::Mat& on) { on.convertTo(on, -1, gain); });
@@ -323,6 +325,22 @@ TEST(LaserSpot, BadInputIsAnError) {
   auto stereo_missing = DetectSpotStereo(frame, P, P);
   ASSERT_FALSE(stereo_missing.has_value());
   EXPECT_EQ(stereo_missing.error().message.rfind("right", 0), 0u);
+}
+
+TEST(LaserSpot, LeavesItsInputImagesUnchanged) {
+  // Regression: the off frame's 3x3 dilation was written into the caller's image (a header
+  // shared with it), so a second call on the same frame saw a different off frame.
+  const auto& r = Rendered(kFirstSeed + 8);
+  const cv::Mat off = r.scene.laser[0].pointer_off.left.clone();
+  const cv::Mat on = r.scene.laser[0].pointer_on.left.clone();
+  const cv::Mat off_before = off.clone(), on_before = on.clone();
+  auto first = DetectSpot(off, on);
+  auto second = DetectSpot(off, on);
+  ASSERT_TRUE(first.has_value() && second.has_value());
+  EXPECT_EQ(cv::norm(off, off_before, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(on, on_before, cv::NORM_INF), 0.0);
+  EXPECT_EQ(first->gain, second->gain);
+  EXPECT_EQ(first->threshold_dn, second->threshold_dn);
 }
 
 TEST(LaserSpot, FlatPairGivesNoSpotWithReason) {

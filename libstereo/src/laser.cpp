@@ -112,8 +112,13 @@ Expected<SpotDetection> DetectSpot(const cv::Mat& off_image, const cv::Mat& on_i
   result.gain = EstimateGain(off, on, options);
 
   // d = on - g * dilate(off): a moved edge of the off frame is covered by its 3x3 maximum.
-  cv::Mat1b off_reference = off;
-  if (options.tolerate_shift) cv::dilate(off, off_reference, cv::Mat());
+  // (A new buffer: dilating into a header of `off` would write into the caller's image.)
+  cv::Mat1b off_reference;
+  if (options.tolerate_shift) {
+    cv::dilate(off, off_reference, cv::Mat());
+  } else {
+    off_reference = off;
+  }
   cv::Mat1f difference;
   cv::addWeighted(on, 1.0, off_reference, -result.gain, 0.0, difference, CV_32F);
   // Where the off frame is saturated (a glint, a white surface) nothing can be seen: d = 0 there.
