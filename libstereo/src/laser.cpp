@@ -21,10 +21,24 @@ std::string Num(double value) {
   return text;
 }
 
-double Median(std::vector<float>& values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
+// The median of `values` from a histogram of `bins` bins over [lo, hi) (values outside are
+// counted in the end bins), interpolated within its bin: O(n), where nth_element was most of the
+// detection's time.
+double BinnedMedian(const std::vector<float>& values, double lo, double hi, int bins) {
+  std::vector<int> counts(static_cast<std::size_t>(bins), 0);
+  const double scale = bins / (hi - lo);
+  for (const float v : values) {
+    const int bin = std::clamp(static_cast<int>(std::floor((v - lo) * scale)), 0, bins - 1);
+    ++counts[static_cast<std::size_t>(bin)];
+  }
+  const double half = values.size() / 2.0;
+  double below = 0.0;
+  for (int bin = 0; bin < bins; ++bin) {
+    const int count = counts[static_cast<std::size_t>(bin)];
+    if (below + count >= half && count > 0) return lo + (bin + (half - below) / count) / scale;
+    below += count;
+  }
+  return hi;
 }
 
 Expected<void> CheckImages(const cv::Mat& off, const cv::Mat& on, const SpotOptions& options) {
@@ -69,7 +83,7 @@ double EstimateGain(const cv::Mat1b& off, const cv::Mat1b& on, const SpotOptions
     }
   }
   if (ratios.size() < 50) return 1.0;
-  return Median(ratios);
+  return BinnedMedian(ratios, 0.0, 4.0, 4000);  // 0.001 resolution
 }
 
 struct Candidate {
@@ -132,9 +146,9 @@ Expected<SpotDetection> DetectSpot(const cv::Mat& off_image, const cv::Mat& on_i
     const float* row = difference.ptr<float>(y);
     for (int x = 0; x < difference.cols; x += 3) samples.push_back(row[x]);
   }
-  const double median = Median(samples);
+  const double median = BinnedMedian(samples, -256.0, 256.0, 4096);  // 0.125 DN
   for (float& s : samples) s = static_cast<float>(std::abs(s - median));
-  const double sigma = kMadToSigma * Median(samples);
+  const double sigma = kMadToSigma * BinnedMedian(samples, 0.0, 256.0, 2048);
   result.noise_dn = sigma;
   result.threshold_dn = std::max(options.min_threshold_dn, median + options.threshold_mads * sigma);
 
