@@ -158,10 +158,21 @@ Expected<SpotDetection> DetectSpot(const cv::Mat& off_image, const cv::Mat& on_i
   cv::Mat1i labels(mask.size(), 0);
   cv::Mat stats;
   int count = 1;
-  if (cv::countNonZero(mask) > 0) {
-    std::vector<cv::Point> above;
-    cv::findNonZero(mask, above);
-    const cv::Rect box = cv::boundingRect(above);
+  int x_min = mask.cols, x_max = -1, y_min = mask.rows, y_max = -1;
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* row = mask.ptr(y);
+    const std::uint8_t* first = std::find(row, row + mask.cols, std::uint8_t{255});
+    if (first == row + mask.cols) continue;
+    const std::uint8_t* last = std::find(std::make_reverse_iterator(row + mask.cols),
+                                         std::make_reverse_iterator(first), std::uint8_t{255})
+                                   .base();
+    x_min = std::min(x_min, static_cast<int>(first - row));
+    x_max = std::max(x_max, static_cast<int>(last - row) - 1);
+    y_min = std::min(y_min, y);
+    y_max = y;
+  }
+  if (y_max >= 0) {
+    const cv::Rect box(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
     cv::Mat1i box_labels;
     cv::Mat centroids;
     count = cv::connectedComponentsWithStats(mask(box), box_labels, stats, centroids, 8, CV_32S);
