@@ -17,36 +17,19 @@
 #include "stereo/scene.hpp"
 #include "stereo/triangulate.hpp"
 #include "temp_folder.hpp"
+#include "tool_run.hpp"
 
 namespace fs = std::filesystem;
 using stereo::testing::Contains;
 using stereo::testing::OpenCvSampleFolder;
+using stereo::testing::RunTool;
 using stereo::testing::TempFolder;
+using stereo::testing::ToolRun;
 
 namespace {
 
-struct ToolRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-ToolRun Run(const char* tool, const std::string& args, const fs::path& scratch) {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command =
-      std::string("'") + tool + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  ToolRun run;
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = stereo::ReadTextFile(out).has_value() ? *stereo::ReadTextFile(out) : "";
-  run.err = stereo::ReadTextFile(err).has_value() ? *stereo::ReadTextFile(err) : "";
-  fs::remove(out);
-  fs::remove(err);
-  return run;
-}
-
 ToolRun Calib(const std::string& args, const fs::path& scratch) {
-  return Run(STEREO_CALIB, args, scratch);
+  return RunTool(STEREO_CALIB, args, scratch);
 }
 
 int Lines(const std::string& text) {
@@ -382,10 +365,10 @@ struct MarkerLoop {
 MarkerLoop CloseTheLoop(const std::string& noise, const fs::path& scratch) {
   MarkerLoop loop;
   const fs::path folder = scratch / "run", dlt = scratch / "dlt.json";
-  const ToolRun synth = Run(STRIPE_SYNTH,
-                            "marker-run --seed 1 --overwrite --no-images --quiet " + noise +
-                                " --out '" + folder.string() + "'",
-                            scratch);
+  const ToolRun synth = RunTool(STRIPE_SYNTH,
+                                "marker-run --seed 1 --overwrite --no-images --quiet " + noise +
+                                    " --out '" + folder.string() + "'",
+                                scratch);
   EXPECT_EQ(synth.code, 0) << synth.err;
   const ToolRun calib = Calib("dlt --quiet --points '" + (folder / "marker_run.csv").string() +
                                   "' --json '" + dlt.string() + "'",

@@ -14,32 +14,17 @@
 #include "synth/render.hpp"
 #include "synth/scene_spec.hpp"
 #include "temp_folder.hpp"
+#include "tool_run.hpp"
 
 namespace fs = std::filesystem;
+using stereo::testing::RunTool;
 using stereo::testing::TempFolder;
+using stereo::testing::ToolRun;
 
 namespace {
 
-struct ToolRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
 ToolRun RunLaserSpot(const std::string& args, const fs::path& scratch) {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command = std::string("'") + LASER_SPOT + "' " + args + " >'" + out.string() +
-                              "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  ToolRun run;
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto text = [](const fs::path& file) {
-    auto read = stereo::ReadTextFile(file);
-    return read.has_value() ? *read : std::string();
-  };
-  run.out = text(out);
-  run.err = text(err);
-  return run;
+  return RunTool(LASER_SPOT, args, scratch);
 }
 
 TEST(LaserSpotTool, WritesOneEntryPerFrameMatchingTruth) {

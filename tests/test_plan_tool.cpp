@@ -11,18 +11,15 @@
 #include "plan_fixtures.hpp"
 #include "stereo/file_io.hpp"
 #include "temp_folder.hpp"
+#include "tool_run.hpp"
 
 namespace fs = std::filesystem;
 using stereo::testing::Contains;
+using stereo::testing::RunTool;
 using stereo::testing::TempFolder;
+using stereo::testing::ToolRun;
 
 namespace {
-
-struct ToolRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
 
 std::string Text(const fs::path& file) {
   auto read = stereo::ReadTextFile(file);
@@ -31,20 +28,7 @@ std::string Text(const fs::path& file) {
 
 // Runs the plan tool with ARGS (and STDIN, when given) in SCRATCH.
 ToolRun Plan(const std::string& args, const fs::path& scratch, const std::string& stdin_text = "") {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt",
-                 in = scratch / "in.txt";
-  std::ofstream(in) << stdin_text;
-  const std::string command = std::string("'") + PLAN_TOOL + "' " + args + " <'" + in.string() +
-                              "' >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  ToolRun run;
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = Text(out);
-  run.err = Text(err);
-  fs::remove(out);
-  fs::remove(err);
-  fs::remove(in);
-  return run;
+  return RunTool(PLAN_TOOL, args, scratch, stdin_text);
 }
 
 int Lines(const std::string& text) {

@@ -14,37 +14,15 @@
 #include "stereo/scene.hpp"
 #include "stereo/truth.hpp"
 #include "temp_folder.hpp"
+#include "tool_run.hpp"
 
 namespace fs = std::filesystem;
 using stereo::testing::Contains;
+using stereo::testing::RunTool;
 using stereo::testing::TempFolder;
+using stereo::testing::ToolRun;
 
 namespace {
-
-struct ToolRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs PROGRAM ARGS with stdout and stderr captured in files of `scratch`.
-ToolRun RunTool(const std::string& program, const std::string& args, const fs::path& scratch) {
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  const std::string command =
-      "'" + program + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  ToolRun run;
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  auto text = [](const fs::path& file) {
-    auto read = stereo::ReadTextFile(file);
-    return read.has_value() ? *read : std::string();
-  };
-  run.out = text(out);
-  run.err = text(err);
-  fs::remove(out);
-  fs::remove(err);
-  return run;
-}
 
 ToolRun Synth(const std::string& args, const fs::path& scratch) {
   return RunTool(STRIPE_SYNTH, args, scratch);
