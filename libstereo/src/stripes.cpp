@@ -132,10 +132,11 @@ struct RowRecord {
   int previous;  // record of the row above, -1 at the first row
 };
 
-struct Active {
+// A segment under construction. The active list (sorted by x) holds each one's last x and last
+// row beside its slot number, so that the walk over a row moves three numbers per segment; the
+// slot, reused once its segment ends, holds the rest.
+struct Slot {
   int last_record;
-  float last_x;
-  int last_y;
   int length;
   float max_peak;
 };
@@ -161,6 +162,64 @@ class Buffer {
  private:
   std::unique_ptr<T[]> data_;
   std::size_t capacity_;
+};
+
+// Copies a finished segment out of the records, if it is long and strong enough, and smooths
+// its x (see the header).
+class Finisher {
+ public:
+  Finisher(int min_length, int smooth_rows, float strong)
+      : min_length_(min_length), smooth_rows_(smooth_rows), strong_(strong) {}
+
+  void Finish(const Slot& slot, int last_y, const RowRecord* records) {
+    if (slot.length < min_length_ || slot.max_peak < strong_) return;
+    const int n = slot.length;
+    StripeSegment segment;
+    segment.y_first = last_y - n + 1;
+    segment.x.resize(n);
+    segment.peak.resize(n);
+    float* x = segment.x.data();
+    float* peak = segment.peak.data();
+    for (int i = n - 1, record = slot.last_record; i >= 0; --i) {
+      const RowRecord& r = records[record];
+      x[i] = r.x;
+      peak[i] = r.peak;
+      record = r.previous;
+    }
+    // Stripes are smooth curves: a moving average over 2 * smooth_rows + 1 rows (shrinking at
+    // the ends) cuts the per-row noise of the centres by about its square root.
+    if (smooth_rows_ > 0 && n > 2) {
+      // Prefix sums (in double, so that a long segment's sum loses nothing): the mean of rows
+      // i - half .. i + half is one difference. Every mean reads the sums only, so x is
+      // overwritten in place.
+      prefix_.resize(static_cast<std::size_t>(n) + 1);
+      double* sum = prefix_.data();
+      sum[0] = 0.0;
+      for (int i = 0; i < n; ++i) sum[i + 1] = sum[i] + x[i];
+      const int k = smooth_rows_;
+      auto mean = [sum](int i, int half) {
+        return static_cast<float>((sum[i + half + 1] - sum[i - half]) / (2 * half + 1));
+      };
+      // Rows closer than k to an end average fewer rows; the rows between, 2 k + 1 each.
+      const int head = std::min(k, n), tail = std::max(head, n - k);
+      for (int i = 0; i < head; ++i) x[i] = mean(i, std::min({k, i, n - 1 - i}));
+      const double rows = 2 * k + 1;
+      for (int i = head; i < tail; ++i) {
+        x[i] = static_cast<float>((sum[i + k + 1] - sum[i - k]) / rows);
+      }
+      for (int i = tail; i < n; ++i) x[i] = mean(i, std::min({k, i, n - 1 - i}));
+    }
+    done_.push_back(std::move(segment));
+  }
+
+  std::vector<StripeSegment>& done() { return done_; }
+
+ private:
+  int min_length_;
+  int smooth_rows_;
+  float strong_;
+  std::vector<double> prefix_;
+  std::vector<StripeSegment> done_;
 };
 
 }  // namespace
@@ -223,55 +282,27 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   Buffer<RowRecord> records(static_cast<std::size_t>(width) * height / 16 + 1);
   std::size_t record_count = 0;
   // Active segments: those of the previous rows (at most all of max_gap_rows + 1 rows' peaks),
-  // with their last x also in an array of its own that ends in two +infinity sentinels, so that
-  // the walk below needs no bounds checks.
+  // sorted by x: their last x (in an array that ends in two +infinity sentinels, so that the
+  // walk below needs no bounds checks), last row and slot.
   constexpr float kFar = std::numeric_limits<float>::infinity();
-  Buffer<Active> active(peaks.size()), next(peaks.size());
   Buffer<float> active_x(peaks.size() + 2), next_x(peaks.size() + 2);
+  Buffer<int> active_y(peaks.size()), next_y(peaks.size());
+  Buffer<int> active_slot(peaks.size()), next_slot(peaks.size());
   active_x.data()[0] = active_x.data()[1] = kFar;
   std::size_t active_count = 0;
-  std::vector<StripeSegment> done;
-  std::vector<float> smoothed;
-  std::vector<double> prefix;
+  // Slots in use or free (those of ended segments, taken again first).
+  Buffer<Slot> slots(peaks.size());
+  Buffer<int> free_slots(peaks.size());
+  std::size_t slot_count = 0, free_count = 0;
 
   // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
   // but is kept only if one of them reaches strong_factor times it; chains of noise peaks
   // rarely do.
-  const float strong = static_cast<float>(options.strong_factor * result.threshold_dn);
-  auto finish = [&](const Active& act) {
-    if (act.length < options.min_length || act.max_peak < strong) return;
-    StripeSegment segment;
-    segment.y_first = act.last_y - act.length + 1;
-    segment.x.resize(act.length);
-    segment.peak.resize(act.length);
-    int record = act.last_record;
-    for (int i = act.length - 1; i >= 0; --i) {
-      segment.x[i] = records[record].x;
-      segment.peak[i] = records[record].peak;
-      record = records[record].previous;
-    }
-    // Stripes are smooth curves: a moving average over 2 * smooth_rows + 1 rows (shrinking at
-    // the ends) cuts the per-row noise of the centres by about its square root.
-    if (options.smooth_rows > 0 && act.length > 2) {
-      std::vector<float>& x = segment.x;
-      smoothed.assign(x.begin(), x.end());
-      const int n = act.length, k = options.smooth_rows;
-      // Prefix sums (in double, so that a long segment's sum loses nothing): the mean of rows
-      // i - half .. i + half is one difference.
-      prefix.resize(n + 1);
-      prefix[0] = 0.0;
-      for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
-      for (int i = 0; i < n; ++i) {
-        const int half = std::min({k, i, n - 1 - i});
-        smoothed[i] =
-            static_cast<float>((prefix[i + half + 1] - prefix[i - half]) / (2 * half + 1));
-      }
-      x.swap(smoothed);
-    }
-    done.push_back(std::move(segment));
-  };
+  Finisher finisher(options.min_length, options.smooth_rows,
+                    static_cast<float>(options.strong_factor * result.threshold_dn));
 
   const auto step = static_cast<float>(options.max_step_px);
+  const int max_gap = options.max_gap_rows;
   for (int y = 0; y < height; ++y) {
     const int candidate_count =
         scan_row(stripes[y], ambient.empty() ? nullptr : ambient[y], width,
@@ -283,24 +314,33 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     // One walk over the row's peaks and the active segments, both sorted by x: a peak continues
     // the segment within max_step_px unless the next peak is nearer to that segment, or the
     // next segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then
-    // end. `next` comes out sorted by x, as both walks are.
+    // end. The next active list comes out sorted by x, as both walks are.
     const std::size_t n = static_cast<std::size_t>(peak_count);
     peaks[n] = {kFar, 0.0f};
     records.Reserve(record_count + records_per_peak * n, record_count);
-    next.Reserve(active_count + n, 0);
+    slots.Reserve(slot_count + n, slot_count);
+    free_slots.Reserve(slot_count + n, free_count);
     next_x.Reserve(active_count + n + 2, 0);
+    next_y.Reserve(active_count + n, 0);
+    next_slot.Reserve(active_count + n, 0);
     RowRecord* rec = records.data();
-    const Active* act = active.data();
+    Slot* slot = slots.data();
+    int* free_slot = free_slots.data();
     const float* ax = active_x.data();
-    Active* out = next.data();
+    const int* ay = active_y.data();
+    const int* as = active_slot.data();
     float* ox = next_x.data();
-    std::size_t out_count = 0, j = 0;
+    int* oy = next_y.data();
+    int* os = next_slot.data();
+    std::size_t out = 0, j = 0, rc = record_count;
     auto pass_over = [&](std::size_t k) {
-      if (y - act[k].last_y <= options.max_gap_rows) {
-        ox[out_count] = ax[k];
-        out[out_count++] = act[k];
+      if (y - ay[k] <= max_gap) {
+        ox[out] = ax[k];
+        oy[out] = ay[k];
+        os[out++] = as[k];
       } else {
-        finish(act[k]);
+        finisher.Finish(slot[as[k]], ay[k], rec);
+        free_slot[free_count++] = as[k];
       }
     };
     const Peak* row = peaks.data();
@@ -312,37 +352,50 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
       for (float d_next; (d_next = std::abs(ax[j + 1] - px)) < distance; distance = d_next) {
         pass_over(j++);
       }
+      int id;
       // Segment j is within reach, and the next peak is not nearer to it.
       if (distance <= step && !(std::abs(row[p + 1].x - ax[j]) < distance)) {
         // Continue segment j, filling a gap by linear interpolation.
-        Active a = act[j++];
-        if (a.last_y + 1 < y) [[unlikely]] {
-          for (int gap_y = a.last_y + 1; gap_y < y; ++gap_y) {
-            const float t = static_cast<float>(gap_y - a.last_y) / static_cast<float>(y - a.last_y);
-            rec[record_count] = {a.last_x + t * (px - a.last_x), 0.0f, a.last_record};
-            a.last_record = static_cast<int>(record_count++);
-            ++a.length;
+        id = as[j];
+        Slot& s = slot[id];
+        const int last_y = ay[j];
+        if (last_y + 1 < y) [[unlikely]] {
+          const float last_x = ax[j];
+          for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
+            const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
+            rec[rc] = {last_x + t * (px - last_x), 0.0f, s.last_record};
+            s.last_record = static_cast<int>(rc++);
+            ++s.length;
           }
         }
-        rec[record_count] = {px, height_dn, a.last_record};
-        ox[out_count] = px;
-        out[out_count++] = {static_cast<int>(record_count++), px, y, a.length + 1,
-                            std::max(a.max_peak, height_dn)};
+        ++j;
+        rec[rc] = {px, height_dn, s.last_record};
+        s.last_record = static_cast<int>(rc++);
+        ++s.length;
+        s.max_peak = std::max(s.max_peak, height_dn);
       } else {
         // A new segment (also a peak whose segment goes to a nearer peak).
-        rec[record_count] = {px, height_dn, -1};
-        ox[out_count] = px;
-        out[out_count++] = {static_cast<int>(record_count++), px, y, 1, height_dn};
+        id = free_count > 0 ? free_slot[--free_count] : static_cast<int>(slot_count++);
+        rec[rc] = {px, height_dn, -1};
+        slot[id] = {static_cast<int>(rc++), 1, height_dn};
       }
+      ox[out] = px;
+      oy[out] = y;
+      os[out++] = id;
     }
     while (j < active_count) pass_over(j++);
-    ox[out_count] = ox[out_count + 1] = kFar;
-    std::swap(active, next);
+    ox[out] = ox[out + 1] = kFar;
+    record_count = rc;
     std::swap(active_x, next_x);
-    active_count = out_count;
+    std::swap(active_y, next_y);
+    std::swap(active_slot, next_slot);
+    active_count = out;
   }
-  for (std::size_t j = 0; j < active_count; ++j) finish(active[j]);
+  for (std::size_t j = 0; j < active_count; ++j) {
+    finisher.Finish(slots[active_slot[j]], active_y[j], records.data());
+  }
 
+  std::vector<StripeSegment>& done = finisher.done();
   std::sort(done.begin(), done.end(), [](const StripeSegment& l, const StripeSegment& r) {
     return l.y_first != r.y_first ? l.y_first < r.y_first : l.x.front() < r.x.front();
   });
