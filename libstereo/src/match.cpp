@@ -129,9 +129,10 @@ Expected<CandidateSet> FindCandidates(std::span<const StripeSegment> left,
                                       std::span<const StripeSegment> right,
                                       const MatchOptions& options) {
   if (auto valid = options.Validate(); !valid) return valid.error();
-  auto left_summary = match_internal::Summarise(left, "left");
+  const bool bounds = options.epipolar == EpipolarRule::kRowOverlap;
+  auto left_summary = match_internal::Summarise(left, "left", bounds);
   if (!left_summary) return left_summary.error();
-  auto right_summary = match_internal::Summarise(right, "right");
+  auto right_summary = match_internal::Summarise(right, "right", bounds);
   if (!right_summary) return right_summary.error();
   return match_internal::Candidates(*left_summary, *right_summary, options);
 }
@@ -145,9 +146,10 @@ Expected<MatchResult> MatchSegments(std::span<const StripeSegment> left,
     return Unexpected("MatchSegments: matcher " + std::to_string(static_cast<int>(matcher)) +
                       " is not a Matcher");
   }
-  auto left_summary = match_internal::Summarise(left, "left");
+  const bool bounds = options.epipolar == EpipolarRule::kRowOverlap;
+  auto left_summary = match_internal::Summarise(left, "left", bounds);
   if (!left_summary) return left_summary.error();
-  auto right_summary = match_internal::Summarise(right, "right");
+  auto right_summary = match_internal::Summarise(right, "right", bounds);
   if (!right_summary) return right_summary.error();
 
   MatchResult result;

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 #include <opencv2/core/hal/intrin.hpp>
 #include <string>
 
@@ -88,6 +91,110 @@ RowRange ScanRows(const float* x, int rows) {
     range.finite &= std::abs(x[i]) <= kLargest;
   }
   return range;
+}
+
+// Whether every x is finite, without the bounds (the end-point rule does not use them): v - v is
+// 0 for a finite v and NaN for an infinite or NaN one, so a sum of them stays 0 exactly when all
+// are finite.
+bool AllFinite(const float* x, int rows) {
+  int i = 0;
+  bool finite = true;
+#if CV_SIMD128
+  if (rows >= 8) {
+    cv::v_float32x4 sum0 = cv::v_setzero_f32(), sum1 = sum0;
+    for (; i + 8 <= rows; i += 8) {
+      const cv::v_float32x4 a = cv::v_load(x + i), b = cv::v_load(x + i + 4);
+      sum0 = sum0 + (a - a);
+      sum1 = sum1 + (b - b);
+    }
+    finite = cv::v_check_all((sum0 + sum1) == cv::v_setzero_f32());
+  }
+#endif
+  for (; i < rows; ++i) finite &= std::isfinite(x[i]);
+  return finite;
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define HMI_MATCH_ROWS_AVX2 1
+// The same two scans eight rows at a time, for CPUs with AVX2 (chosen at run time). Least and
+// greatest of a set do not depend on the order they are taken in (but for the sign of a zero,
+// which no comparison sees), so the bounds are those of ScanRows.
+// One block of eight rows into the bounds and the lanes seen not finite.
+__attribute__((target("avx2"))) inline void AddRows(__m256 v, __m256& lo, __m256& hi, __m256& bad) {
+  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 largest = _mm256_set1_ps(std::numeric_limits<float>::max());
+  lo = _mm256_min_ps(lo, v);
+  hi = _mm256_max_ps(hi, v);
+  bad = _mm256_or_ps(bad, _mm256_cmp_ps(_mm256_and_ps(v, magnitude), largest, _CMP_NLE_UQ));
+}
+
+__attribute__((target("avx2"))) inline void AddFinite(__m256 v, __m256& sum) {
+  sum = _mm256_add_ps(sum, _mm256_sub_ps(v, v));
+}
+
+__attribute__((target("avx2"))) RowRange ScanRowsAvx2(const float* x, int rows) {
+  if (rows < 16) return ScanRows(x, rows);
+  __m256 lo0 = _mm256_loadu_ps(x), hi0 = lo0, lo1 = _mm256_loadu_ps(x + 8), hi1 = lo1;
+  // Lanes whose |x| is not <= the largest float (infinite or NaN).
+  __m256 bad = _mm256_setzero_ps();
+  AddRows(lo0, lo0, hi0, bad);
+  AddRows(lo1, lo1, hi1, bad);
+  int i = 16;
+  for (; i + 16 <= rows; i += 16) {
+    AddRows(_mm256_loadu_ps(x + i), lo0, hi0, bad);
+    AddRows(_mm256_loadu_ps(x + i + 8), lo1, hi1, bad);
+  }
+  // The last rows: the 16 that end the segment (rows seen twice change no bound).
+  if (i < rows) {
+    AddRows(_mm256_loadu_ps(x + rows - 16), lo0, hi0, bad);
+    AddRows(_mm256_loadu_ps(x + rows - 8), lo1, hi1, bad);
+  }
+  const __m256 lo8 = _mm256_min_ps(lo0, lo1), hi8 = _mm256_max_ps(hi0, hi1);
+  __m128 lo = _mm_min_ps(_mm256_castps256_ps128(lo8), _mm256_extractf128_ps(lo8, 1));
+  __m128 hi = _mm_max_ps(_mm256_castps256_ps128(hi8), _mm256_extractf128_ps(hi8, 1));
+  lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo));
+  hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
+  lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1));
+  hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
+  return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi), _mm256_movemask_ps(bad) == 0};
+}
+
+__attribute__((target("avx2"))) bool AllFiniteAvx2(const float* x, int rows) {
+  if (rows < 32) return AllFinite(x, rows);
+  __m256 sum0 = _mm256_setzero_ps(), sum1 = sum0, sum2 = sum0, sum3 = sum0;
+  int i = 0;
+  for (; i + 32 <= rows; i += 32) {
+    AddFinite(_mm256_loadu_ps(x + i), sum0);
+    AddFinite(_mm256_loadu_ps(x + i + 8), sum1);
+    AddFinite(_mm256_loadu_ps(x + i + 16), sum2);
+    AddFinite(_mm256_loadu_ps(x + i + 24), sum3);
+  }
+  if (i < rows) {  // the 32 rows that end the segment
+    AddFinite(_mm256_loadu_ps(x + rows - 32), sum0);
+    AddFinite(_mm256_loadu_ps(x + rows - 24), sum1);
+    AddFinite(_mm256_loadu_ps(x + rows - 16), sum2);
+    AddFinite(_mm256_loadu_ps(x + rows - 8), sum3);
+  }
+  const __m256 sum = _mm256_add_ps(_mm256_add_ps(sum0, sum1), _mm256_add_ps(sum2, sum3));
+  return _mm256_movemask_ps(_mm256_cmp_ps(sum, _mm256_setzero_ps(), _CMP_EQ_OQ)) == 0xff;
+}
+#endif
+
+using ScanRowsFunction = RowRange (*)(const float*, int);
+using AllFiniteFunction = bool (*)(const float*, int);
+
+ScanRowsFunction SelectScanRows() {
+#if defined(HMI_MATCH_ROWS_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &ScanRowsAvx2;
+#endif
+  return &ScanRows;
+}
+
+AllFiniteFunction SelectAllFinite() {
+#if defined(HMI_MATCH_ROWS_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &AllFiniteAvx2;
+#endif
+  return &AllFinite;
 }
 
 // End-point rule: the right segments grouped by first row, each group sorted by x on that row.
@@ -201,7 +308,9 @@ class ExtentIndex {
 }  // namespace
 
 Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> segments,
-                                                const char* side) {
+                                                const char* side, bool bounds) {
+  static const ScanRowsFunction scan_rows = SelectScanRows();
+  static const AllFiniteFunction all_finite = SelectAllFinite();
   std::vector<SegmentSummary> out(segments.size());
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const StripeSegment& segment = segments[i];
@@ -217,7 +326,8 @@ Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> s
       return Unexpected(name() + ": y_first " + std::to_string(segment.y_first) +
                         " is out of range");
     }
-    const RowRange range = ScanRows(segment.x.data(), rows);
+    const RowRange range = bounds ? scan_rows(segment.x.data(), rows)
+                                  : RowRange{0.0f, 0.0f, all_finite(segment.x.data(), rows)};
     if (!range.finite) {
       const auto bad = std::find_if(segment.x.begin(), segment.x.end(),
                                     [](float x) { return !std::isfinite(x); });

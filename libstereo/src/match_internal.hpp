@@ -17,7 +17,7 @@ struct SegmentSummary {
   int y_first = 0;
   int y_last = 0;
   int rows = 0;
-  float x_min = 0.0f;  // least and greatest x over the rows
+  float x_min = 0.0f;  // least and greatest x over the rows (0 when summarised without bounds)
   float x_max = 0.0f;
   double x_position = 0.0;  // (x(y_first) + x(y_last)) / 2, the midpoint of the end points
   double y_position = 0.0;  // (y_first + y_last) / 2
@@ -25,9 +25,10 @@ struct SegmentSummary {
 };
 
 // Summaries of one image's segments; an Error names the first segment with no rows or a
-// non-finite x ("left[3]: ..."). `side` is "left" or "right".
+// non-finite x ("left[3]: ..."). `side` is "left" or "right". x_min and x_max are only found
+// with `bounds` (the row-overlap rule's index needs them; the end-point rule does not).
 Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> segments,
-                                                const char* side);
+                                                const char* side, bool bounds);
 
 // The candidates of two summarised sets (options already validated).
 CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const SegmentSummary> right,
