@@ -36,9 +36,9 @@ bool MeetsConstraints(const SegmentSummary& s, const SegmentSummary& t,
     const double tolerance = options.epipolar_tolerance_px;
     if (std::abs(s.y_first - t.y_first) > tolerance) return false;
     if (std::abs(s.y_last - t.y_last) > tolerance) return false;
-    const double x_first = s.x[0], x_last = s.x[s.rows - 1];
-    return InWindow(window, x_first, s.y_first, x_first - t.x[0]) &&
-           InWindow(window, x_last, s.y_last, x_last - t.x[t.rows - 1]);
+    const double x_first = s.x_first, x_last = s.x_last;
+    return InWindow(window, x_first, s.y_first, x_first - t.x_first) &&
+           InWindow(window, x_last, s.y_last, x_last - t.x_last);
   }
   const int lo = std::max(s.y_first, t.y_first);
   const int hi = std::min(s.y_last, t.y_last);
@@ -205,7 +205,7 @@ class FirstRowIndex {
   explicit FirstRowIndex(std::span<const SegmentSummary> right) {
     keys_.reserve(right.size());
     for (int j = 0; j < static_cast<int>(right.size()); ++j) {
-      keys_.push_back({right[j].y_first, right[j].x[0], j});
+      keys_.push_back({right[j].y_first, right[j].x_first, j});
     }
     std::sort(keys_.begin(), keys_.end(), [](const Key& a, const Key& b) {
       if (a.y != b.y) return a.y < b.y;
@@ -223,7 +223,7 @@ class FirstRowIndex {
   template <typename Test>
   void Visit(const SegmentSummary& s, const MatchOptions& options, Test&& test) const {
     const double tolerance = options.epipolar_tolerance_px;
-    const double x0 = s.x[0], y0 = s.y_first;
+    const double x0 = s.x_first, y0 = s.y_first;
     const double from = x0 - options.disparity.max.At(x0, y0);
     const double to = x0 - options.disparity.min.At(x0, y0);
     if (!(from < to)) return;
@@ -341,7 +341,9 @@ Expected<std::vector<SegmentSummary>> Summarise(std::span<const StripeSegment> s
     s.rows = rows;
     s.x_min = range.min;
     s.x_max = range.max;
-    s.x_position = 0.5 * (static_cast<double>(segment.x.front()) + segment.x.back());
+    s.x_first = segment.x.front();
+    s.x_last = segment.x.back();
+    s.x_position = 0.5 * (static_cast<double>(s.x_first) + s.x_last);
     s.y_position = 0.5 * (static_cast<double>(s.y_first) + s.y_last);
   }
   return out;
@@ -371,7 +373,13 @@ CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const Se
     } else {
       extents.Visit(s, options, test);
     }
-    std::sort(found.begin(), found.end());
+    // By right index: an insertion sort, as a left segment has a few candidates.
+    for (std::size_t a = 1; a < found.size(); ++a) {
+      const int item = found[a];
+      std::size_t b = a;
+      for (; b > 0 && item < found[b - 1]; --b) found[b] = found[b - 1];
+      found[b] = item;
+    }
     for (const int j : found) {
       const SegmentSummary& t = right[j];
       RawCandidate c;

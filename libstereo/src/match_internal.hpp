@@ -19,6 +19,8 @@ struct SegmentSummary {
   int rows = 0;
   float x_min = 0.0f;  // least and greatest x over the rows (0 when summarised without bounds)
   float x_max = 0.0f;
+  float x_first = 0.0f;     // x(y_first) and x(y_last), kept here so that the end-point rule
+  float x_last = 0.0f;      // reads no segment's own storage
   double x_position = 0.0;  // (x(y_first) + x(y_last)) / 2, the midpoint of the end points
   double y_position = 0.0;  // (y_first + y_last) / 2
   float XAt(int y) const { return x[y - y_first]; }
