@@ -114,25 +114,39 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
     polyline.left = pair.left;
     polyline.right = pair.right;
     polyline.y_first = y0;
-    polyline.points.reserve(y1 - y0 + 1);
     double squared = 0.0;
-    for (int y = y0; y <= y1; ++y) {
-      // A row behind a camera ends the polyline: later rows are no better.
-      if (fast) {
-        const double x = l.x_at(y);
-        const Eigen::Vector4d h = fast->Q * Eigen::Vector4d(x, y, x - r.x_at(y), 1.0);
-        if (!(h.w() != 0.0)) break;
-        const Eigen::Vector3d X = h.head<3>() / h.w();
+    if (fast) {
+      // A row behind a camera ends the polyline: later rows are no better. Each coordinate of
+      // h = Q (x, y, d, 1) is summed in the order Eigen's fixed-size product sums it, so the
+      // points are those of `fast->Q * Eigen::Vector4d(x, y, d, 1.0)`.
+      const Eigen::Matrix4d& Q = fast->Q;
+      const float* lx = l.x.data() + (y0 - l.y_first);
+      const float* rx = r.x.data() + (y0 - r.y_first);
+      const int n = y1 - y0 + 1;
+      polyline.points.resize(n);
+      Eigen::Vector3d* out = polyline.points.data();
+      int kept = 0;
+      for (; kept < n; ++kept) {
+        const double x = lx[kept], y = y0 + kept, d = x - rx[kept];
+        auto h = [&](int i) { return ((Q(i, 0) * x + Q(i, 1) * y) + Q(i, 2) * d) + Q(i, 3); };
+        const double w = h(3);
+        if (!(w != 0.0)) break;
+        const Eigen::Vector3d X(h(0) / w, h(1) / w, h(2) / w);
         if (!(fast->depth_row.head<3>().dot(X) + fast->depth_row.w() > 0.0) || !X.allFinite()) {
           break;
         }
-        polyline.points.push_back(X);
-        continue;
+        out[kept] = X;
       }
-      const auto point = TriangulatePoint(P_left, {l.x_at(y), y}, P_right, {r.x_at(y), y}, refine);
-      if (!point) break;
-      polyline.points.push_back(point->point_in_world);
-      squared += point->reprojection_error_px * point->reprojection_error_px;
+      polyline.points.resize(kept);
+    } else {
+      polyline.points.reserve(y1 - y0 + 1);
+      for (int y = y0; y <= y1; ++y) {
+        const auto point =
+            TriangulatePoint(P_left, {l.x_at(y), y}, P_right, {r.x_at(y), y}, refine);
+        if (!point) break;  // a row behind a camera ends the polyline
+        polyline.points.push_back(point->point_in_world);
+        squared += point->reprojection_error_px * point->reprojection_error_px;
+      }
     }
     if (polyline.points.empty()) continue;
     polyline.rms_reprojection_px = std::sqrt(squared / polyline.points.size());
