@@ -128,7 +128,13 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
       int kept = 0;
       for (; kept < n; ++kept) {
         const double x = lx[kept], y = y0 + kept, d = x - rx[kept];
+#if defined(__FMA__)  // Eigen's multiply-adds are then fused
+        auto h = [&](int i) {
+          return std::fma(Q(i, 2), d, std::fma(Q(i, 1), y, Q(i, 0) * x)) + Q(i, 3);
+        };
+#else
         auto h = [&](int i) { return ((Q(i, 0) * x + Q(i, 1) * y) + Q(i, 2) * d) + Q(i, 3); };
+#endif
         const double w = h(3);
         if (!(w != 0.0)) break;
         const Eigen::Vector3d X(h(0) / w, h(1) / w, h(2) / w);
