@@ -222,6 +222,101 @@ class Finisher {
   std::vector<StripeSegment> done_;
 };
 
+// An active segment: its last x and last row, and its slot.
+struct ActiveEntry {
+  float x;
+  int last_y;
+  int slot;
+};
+
+// What one row's walk reads and writes (see ExtractStripes).
+struct RowWalk {
+  int y;
+  const Peak* row;  // the row's peaks by x, and a +infinity sentinel
+  std::size_t n;
+  const ActiveEntry* active;  // by x, and two +infinity sentinels
+  std::size_t active_count;
+  ActiveEntry* next;  // the next active list
+  RowRecord* rec;
+  Slot* slot;
+  const int* free_slot;
+  ActiveEntry* ended;  // segments that end here (room for active_count), finished by the caller
+  float step;
+  int max_gap;
+};
+
+// One walk over the row's peaks and the active segments, both sorted by x: a peak continues
+// the segment within max_step_px unless the next peak is nearer to that segment, or the next
+// segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then end. The
+// next active list comes out sorted by x, as both walks are; returns its length, and the number
+// of segments ended in `ended_count`. A function of its own (not inlined into ExtractStripes),
+// calling none, so that its loop keeps its state in registers.
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+std::size_t
+LinkRow(const RowWalk& walk, std::size_t& record_count, std::size_t& slot_count,
+        std::size_t& free_count, std::size_t& ended_count) {
+  const int y = walk.y, max_gap = walk.max_gap;
+  const float step = walk.step;
+  const ActiveEntry* a = walk.active;
+  const ActiveEntry* const a_end = a + walk.active_count;
+  ActiveEntry* out = walk.next;
+  RowRecord* rec = walk.rec;
+  Slot* slot = walk.slot;
+  ActiveEntry* ended = walk.ended;
+  std::size_t rc = record_count;
+  auto pass_over = [&](const ActiveEntry& e) {
+    if (y - e.last_y <= max_gap) {
+      *out++ = e;
+    } else {
+      *ended++ = e;
+    }
+  };
+  const Peak* const row_end = walk.row + walk.n;
+  for (const Peak* peak = walk.row; peak != row_end; ++peak) {
+    const float px = peak->x, height_dn = peak->height;
+    while (a->x < px - step) pass_over(*a++);
+    // The nearer of the next two segments (a sentinel is never nearer).
+    float distance = std::abs(a->x - px);
+    for (float d_next; (d_next = std::abs(a[1].x - px)) < distance; distance = d_next) {
+      pass_over(*a++);
+    }
+    int id;
+    // Segment a is within reach, and the next peak is not nearer to it.
+    if (distance <= step && !(std::abs(peak[1].x - a->x) < distance)) {
+      // Continue segment a, filling a gap by linear interpolation.
+      id = a->slot;
+      Slot& s = slot[id];
+      const int last_y = a->last_y;
+      if (last_y + 1 < y) [[unlikely]] {
+        const float last_x = a->x;
+        for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
+          const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
+          rec[rc] = {last_x + t * (px - last_x), 0.0f, s.last_record};
+          s.last_record = static_cast<int>(rc++);
+          ++s.length;
+        }
+      }
+      ++a;
+      rec[rc] = {px, height_dn, s.last_record};
+      s.last_record = static_cast<int>(rc++);
+      ++s.length;
+      s.max_peak = std::max(s.max_peak, height_dn);
+    } else {
+      // A new segment (also a peak whose segment goes to a nearer peak).
+      id = free_count > 0 ? walk.free_slot[--free_count] : static_cast<int>(slot_count++);
+      rec[rc] = {px, height_dn, -1};
+      slot[id] = {static_cast<int>(rc++), 1, height_dn};
+    }
+    *out++ = {px, y, id};
+  }
+  while (a != a_end) pass_over(*a++);
+  record_count = rc;
+  ended_count = static_cast<std::size_t>(ended - walk.ended);
+  return static_cast<std::size_t>(out - walk.next);
+}
+
 }  // namespace
 
 Expected<void> StripeExtractionOptions::Validate() const {
@@ -285,10 +380,8 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   // sorted by x: their last x (in an array that ends in two +infinity sentinels, so that the
   // walk below needs no bounds checks), last row and slot.
   constexpr float kFar = std::numeric_limits<float>::infinity();
-  Buffer<float> active_x(peaks.size() + 2), next_x(peaks.size() + 2);
-  Buffer<int> active_y(peaks.size()), next_y(peaks.size());
-  Buffer<int> active_slot(peaks.size()), next_slot(peaks.size());
-  active_x.data()[0] = active_x.data()[1] = kFar;
+  Buffer<ActiveEntry> active(peaks.size() + 2), next(peaks.size() + 2), ended(peaks.size());
+  active.data()[0] = active.data()[1] = {kFar, 0, 0};
   std::size_t active_count = 0;
   // Slots in use or free (those of ended segments, taken again first).
   Buffer<Slot> slots(peaks.size());
@@ -311,88 +404,31 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
         PeakCentres(d.data(), stripes[y], width, candidates.data(), candidate_count, peaks.data());
     result.peaks += peak_count;
 
-    // One walk over the row's peaks and the active segments, both sorted by x: a peak continues
-    // the segment within max_step_px unless the next peak is nearer to that segment, or the
-    // next segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then
-    // end. The next active list comes out sorted by x, as both walks are.
+    // Linking (LinkRow).
     const std::size_t n = static_cast<std::size_t>(peak_count);
     peaks[n] = {kFar, 0.0f};
     records.Reserve(record_count + records_per_peak * n, record_count);
     slots.Reserve(slot_count + n, slot_count);
     free_slots.Reserve(slot_count + n, free_count);
-    next_x.Reserve(active_count + n + 2, 0);
-    next_y.Reserve(active_count + n, 0);
-    next_slot.Reserve(active_count + n, 0);
-    RowRecord* rec = records.data();
-    Slot* slot = slots.data();
-    int* free_slot = free_slots.data();
-    const float* ax = active_x.data();
-    const int* ay = active_y.data();
-    const int* as = active_slot.data();
-    float* ox = next_x.data();
-    int* oy = next_y.data();
-    int* os = next_slot.data();
-    std::size_t out = 0, j = 0, rc = record_count;
-    auto pass_over = [&](std::size_t k) {
-      if (y - ay[k] <= max_gap) {
-        ox[out] = ax[k];
-        oy[out] = ay[k];
-        os[out++] = as[k];
-      } else {
-        finisher.Finish(slot[as[k]], ay[k], rec);
-        free_slot[free_count++] = as[k];
-      }
-    };
-    const Peak* row = peaks.data();
-    for (std::size_t p = 0; p < n; ++p) {
-      const float px = row[p].x, height_dn = row[p].height;
-      while (ax[j] < px - step) pass_over(j++);
-      // The nearer of the next two segments (a sentinel is never nearer).
-      float distance = std::abs(ax[j] - px);
-      for (float d_next; (d_next = std::abs(ax[j + 1] - px)) < distance; distance = d_next) {
-        pass_over(j++);
-      }
-      int id;
-      // Segment j is within reach, and the next peak is not nearer to it.
-      if (distance <= step && !(std::abs(row[p + 1].x - ax[j]) < distance)) {
-        // Continue segment j, filling a gap by linear interpolation.
-        id = as[j];
-        Slot& s = slot[id];
-        const int last_y = ay[j];
-        if (last_y + 1 < y) [[unlikely]] {
-          const float last_x = ax[j];
-          for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
-            const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
-            rec[rc] = {last_x + t * (px - last_x), 0.0f, s.last_record};
-            s.last_record = static_cast<int>(rc++);
-            ++s.length;
-          }
-        }
-        ++j;
-        rec[rc] = {px, height_dn, s.last_record};
-        s.last_record = static_cast<int>(rc++);
-        ++s.length;
-        s.max_peak = std::max(s.max_peak, height_dn);
-      } else {
-        // A new segment (also a peak whose segment goes to a nearer peak).
-        id = free_count > 0 ? free_slot[--free_count] : static_cast<int>(slot_count++);
-        rec[rc] = {px, height_dn, -1};
-        slot[id] = {static_cast<int>(rc++), 1, height_dn};
-      }
-      ox[out] = px;
-      oy[out] = y;
-      os[out++] = id;
+    next.Reserve(active_count + n + 2, 0);
+    ended.Reserve(active_count, 0);
+    std::size_t ended_count = 0;
+    const std::size_t out =
+        LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(), records.data(),
+                 slots.data(), free_slots.data(), ended.data(), step, max_gap},
+                record_count, slot_count, free_count, ended_count);
+    // Ended segments are finished in the order they ended; their slots serve the next rows.
+    for (std::size_t k = 0; k < ended_count; ++k) {
+      const ActiveEntry& e = ended[k];
+      finisher.Finish(slots[e.slot], e.last_y, records.data());
+      free_slots.data()[free_count++] = e.slot;
     }
-    while (j < active_count) pass_over(j++);
-    ox[out] = ox[out + 1] = kFar;
-    record_count = rc;
-    std::swap(active_x, next_x);
-    std::swap(active_y, next_y);
-    std::swap(active_slot, next_slot);
+    next.data()[out] = next.data()[out + 1] = {kFar, 0, 0};
+    std::swap(active, next);
     active_count = out;
   }
   for (std::size_t j = 0; j < active_count; ++j) {
-    finisher.Finish(slots[active_slot[j]], active_y[j], records.data());
+    finisher.Finish(slots[active[j].slot], active[j].last_y, records.data());
   }
 
   std::vector<StripeSegment>& done = finisher.done();
