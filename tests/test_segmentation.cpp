@@ -34,7 +34,7 @@ TEST(Segmentation, SeparatesObjectsAndFitsTheirFootprints) {
   AddBoxTop(polylines, {0.40, 0.10}, 0.0, {0.10, 0.06}, 0.05);
   AddBoxTop(polylines, {0.60, -0.05}, 0.5, {0.16, 0.10}, 0.03);
   stereo::StripePolyline table;
-  for (double x = 0.2; x < 0.9; x += 0.004) table.points.emplace_back(x, 0.3, 0.0005);
+  for (double x = 0.2; x < 0.9; x += 0.002) table.points.emplace_back(x, 0.3, 0.0005);
   polylines.push_back(table);
   stereo::SegmentationOptions options;
   const auto s = stereo::SegmentObjects(polylines, options);
@@ -66,11 +66,62 @@ TEST(Segmentation, DropsSmallClustersAndOutliers) {
   ASSERT_TRUE(s.has_value());
   EXPECT_TRUE(s->blobs.empty());
   EXPECT_EQ(s->outliers, 1);
+  EXPECT_EQ(s->jump_points, 10);  // centimetres apart row by row: no surface
   EXPECT_EQ(s->labels.size(), 11u);
 }
 
+TEST(Segmentation, PointsStrungAcrossADepthJumpDoNotJoinTwoObjects) {
+  // Two box tops 6 cm apart; one stripe runs down the side of the first onto the table, then
+  // (no break in the image) straight up to the top of the second: the rows in between
+  // triangulate to points 1 cm apart across the gap. They are dropped, and the boxes stay two
+  // blobs; keeping every point (max_row_step_m = 0) joins them into one.
+  std::vector<stereo::StripePolyline> polylines;
+  AddBoxTop(polylines, {0.40, 0.00}, 0.0, {0.08, 0.08}, 0.05);
+  AddBoxTop(polylines, {0.54, 0.00}, 0.0, {0.08, 0.08}, 0.05);
+  stereo::StripePolyline across;
+  for (double z = 0.05; z > 0.0; z -= 0.002) across.points.emplace_back(0.44, 0.0, z);
+  for (double x = 0.44; x < 0.50 - 1e-9; x += 0.01) {  // the strung rows
+    across.points.emplace_back(x, 0.0, 0.05 * (x - 0.44) / 0.06);
+  }
+  for (double x = 0.50; x < 0.58; x += 0.002) across.points.emplace_back(x, 0.0, 0.05);
+  polylines.push_back(across);
+  stereo::SegmentationOptions options;
+  const auto s = stereo::SegmentObjects(polylines, options);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->blobs.size(), 2u);
+  EXPECT_GE(s->jump_points, 4);
+  options.max_row_step_m = 0.0;
+  const auto joined = stereo::SegmentObjects(polylines, options);
+  ASSERT_TRUE(joined.has_value());
+  EXPECT_EQ(joined->blobs.size(), 1u);
+  EXPECT_EQ(joined->jump_points, 0);
+}
+
+TEST(Segmentation, ASmallClusterIsAnObjectWhenItIsWide) {
+  // 30 points on two stripes 2.5 cm apart (a small ball far away) make a blob; 30 points on one
+  // stripe, a line on the table, do not; neither would at min_points alone (40).
+  auto stripe = [](double y, int n) {
+    stereo::StripePolyline p;
+    for (int i = 0; i < n; ++i) p.points.emplace_back(0.5 + 0.002 * i, y, 0.03);
+    return p;
+  };
+  const std::vector<stereo::StripePolyline> two = {stripe(0.0, 15), stripe(0.025, 15)};
+  const std::vector<stereo::StripePolyline> one = {stripe(0.0, 30)};
+  const auto wide = stereo::SegmentObjects(two, {});
+  const auto line = stereo::SegmentObjects(one, {});
+  ASSERT_TRUE(wide.has_value() && line.has_value());
+  EXPECT_EQ(wide->blobs.size(), 1u);
+  EXPECT_TRUE(line->blobs.empty());
+  stereo::SegmentationOptions strict;
+  strict.min_points_wide = 40;
+  const auto none = stereo::SegmentObjects(two, strict);
+  ASSERT_TRUE(none.has_value());
+  EXPECT_TRUE(none->blobs.empty());
+}
+
 TEST(Segmentation, BadOptionsAreRefused) {
-  // A zero radius or a NaN table height is an Error naming the option.
+  // A zero radius, a NaN table height, a negative row step or a NaN width is an Error naming
+  // the option.
   stereo::SegmentationOptions bad;
   bad.cluster_radius_m = 0.0;
   const auto a = stereo::SegmentObjects({}, bad);
@@ -78,6 +129,14 @@ TEST(Segmentation, BadOptionsAreRefused) {
   EXPECT_NE(a.error().message.find("cluster_radius_m"), std::string::npos);
   bad = {};
   bad.table_z = std::nan("");
+  EXPECT_FALSE(stereo::SegmentObjects({}, bad).has_value());
+  bad = {};
+  bad.max_row_step_m = -0.001;
+  const auto b = stereo::SegmentObjects({}, bad);
+  ASSERT_FALSE(b.has_value());
+  EXPECT_NE(b.error().message.find("max_row_step_m"), std::string::npos);
+  bad = {};
+  bad.min_width_m = std::nan("");
   EXPECT_FALSE(stereo::SegmentObjects({}, bad).has_value());
   EXPECT_TRUE(stereo::SegmentObjects({}, {}).has_value());  // no points: no blobs, no error
 }

@@ -316,6 +316,11 @@ Expected<void> SegmentationOptions::Validate() const {
     return Unexpected("max_range_m must be less than 2^20 grid cells (cluster_radius_m / sqrt(3))");
   }
   if (min_points < 1) return Unexpected("min_points must be at least 1");
+  if (min_points_wide < 1) return Unexpected("min_points_wide must be at least 1");
+  if (!(min_width_m >= 0.0 && min_width_m < 1.0))
+    return Unexpected("min_width_m must be in [0, 1) metres");
+  if (!(max_row_step_m >= 0.0 && max_row_step_m < 1.0))
+    return Unexpected("max_row_step_m must be in [0, 1) metres (0: keep every point)");
   if (viewpoint && !viewpoint->allFinite()) return Unexpected("viewpoint must be finite");
   if (!(thin_noise_k >= 0.0)) return Unexpected("thin_noise_k must be >= 0");
   if (!(thin_min_height_m >= 0.0 && thin_max_height_m > thin_min_height_m &&
@@ -360,13 +365,23 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   // A point is an outlier unless |p|^2 <= max_range^2 (which NaN and infinity fail).
   const double range2 = options.max_range_m * options.max_range_m;
   const double table_top = options.table_z + options.above_table_m;
+  const double step2 = options.max_row_step_m * options.max_row_step_m;
   int flat = 0;
   for (const StripePolyline& polyline : polylines) {
     int last = -1;
-    for (const Eigen::Vector3d& p : polyline.points) {
+    const std::span<const Eigen::Vector3d> row = polyline.points;
+    for (std::size_t j = 0; j < row.size(); ++j) {
+      const Eigen::Vector3d& p = row[j];
       const int here = flat++;
       if (!(p.squaredNorm() <= range2)) {
         ++out.outliers;
+        last = -1;
+        continue;
+      }
+      // A jump: far from the rows on both sides (or the one side there is).
+      if (step2 > 0.0 && row.size() > 1 && (j == 0 || (p - row[j - 1]).squaredNorm() > step2) &&
+          (j + 1 == row.size() || (p - row[j + 1]).squaredNorm() > step2)) {
+        ++out.jump_points;
         last = -1;
         continue;
       }
@@ -393,9 +408,13 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   for (int i = 0; i < n; ++i) member[fill[root[i]]++] = i;
   std::vector<std::span<const int>> kept;
   for (int c = 0; c < n; ++c) {
-    if (first[c + 1] - first[c] >= options.min_points) {
-      kept.emplace_back(member.data() + first[c],
-                        static_cast<std::size_t>(first[c + 1] - first[c]));
+    const std::span<const int> members(member.data() + first[c],
+                                       static_cast<std::size_t>(first[c + 1] - first[c]));
+    if (static_cast<int>(members.size()) >= options.min_points) {
+      kept.push_back(members);
+    } else if (static_cast<int>(members.size()) >= options.min_points_wide) {
+      const Blob small = MakeBlob(points, members, 0, options.table_z);
+      if (std::min(small.size.x(), small.size.y()) >= options.min_width_m) kept.push_back(members);
     }
   }
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) {

@@ -58,6 +58,15 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
       ->capture_default_str();
   app.add_option("--min-points", o.segmentation.min_points, "smallest blob, points")
       ->capture_default_str();
+  app.add_option("--min-points-wide", o.segmentation.min_points_wide,
+                 "smallest blob at least --min-width across both ways, points")
+      ->capture_default_str();
+  app.add_option("--min-width", o.segmentation.min_width_m, "see --min-points-wide, metres")
+      ->capture_default_str();
+  app.add_option("--max-row-step", o.segmentation.max_row_step_m,
+                 "a point this far from its stripe's points on both neighbouring rows is "
+                 "dropped (a depth jump), metres; 0 keeps every point")
+      ->capture_default_str();
   app.add_flag("--no-thin-objects{false}", o.segmentation.find_thin_objects,
                "no second pass for thin objects below --above-table (straws)");
   app.add_option("--thin-noise-k", o.segmentation.thin_noise_k,

@@ -44,7 +44,19 @@ struct SegmentationOptions {
   // 100-scene tuning set 3.5 cm splits 5 objects of 458 and merges 10, against 25 and 7 at 3 cm.
   double cluster_radius_m = 0.035;
   double max_range_m = 3.0;  // points farther from the origin are dropped as outliers
-  int min_points = 40;       // smaller clusters are noise
+  int min_points = 40;       // smaller clusters are noise, unless ...
+  // ... they have at least min_points_wide points and a footprint at least min_width_m across
+  // both ways: two stripes or more (a small ball far away). The points of one stripe, or of
+  // pieces of one, make a line on the table, as do most stray pairs.
+  int min_points_wide = 25;
+  double min_width_m = 0.02;
+  // A point farther than this from its polyline's points on both neighbouring rows (or on the
+  // one there is) is dropped before clustering. Where a stripe runs over a depth edge without a
+  // break in the image, the rows at the edge triangulate to points strung across the gap, 1 cm
+  // or more apart row by row, that chain the objects on either side into one blob. A row spans
+  // 1.1 to 1.9 mm of a surface facing the cameras at the workspace's 0.8 to 1.3 m; 4 mm is a
+  // surface turned to within about 25 degrees of the line of sight. 0 keeps every point.
+  double max_row_step_m = 0.004;
 
   // Thin objects below above_table_m (see the top of this file). The defaults were chosen on
   // 200 scenes with renderer seeds 5000..5199; with them, on held-out seeds, see
@@ -85,6 +97,7 @@ struct Segmentation {
   std::vector<Blob> blobs;  // largest first, then the thin objects; ids 0, 1, ...
   int table_points = 0;
   int outliers = 0;
+  int jump_points = 0;   // dropped by max_row_step_m
   int thin_objects = 0;  // blobs found by the thin-object pass (counted in `blobs`)
   // For each input point (polylines in order, then their points): its blob id, or -1 (table,
   // outlier or noise cluster).
