@@ -247,6 +247,20 @@ inline const std::vector<std::string>& OutOfGrammarTuning() {
       "move it a little further to the left",
       "how are you doing this morning",
       "remind me to take my pills",
+      // added with the batch-CMN front end (2026-12-12)
+      "let us go for a walk",
+      "the cat is sleeping on the sofa",
+      "put the milk back in the fridge",
+      "give me a minute please",
+      "this soup is too hot",
+      "tell me a story",
+      "where is the bathroom",
+      "i cannot find my keys",
+      "pick a card from the deck",
+      "the book is on the shelf",
+      "lock the front door",
+      "set an alarm for six",
+      "thank you very much",
   };
   return kSet;
 }
@@ -267,6 +281,27 @@ inline const std::vector<std::string>& OutOfGrammarHeldOut() {
       "the doctor comes on friday",
       "open the door for the nurse",
       "clean the table with a cloth",
+      // added 2026-12-12 before any result on them was looked at
+      "what is for lunch today",
+      "my back hurts a little",
+      "put the flowers in a vase",
+      "give the dog his dinner",
+      "this is not what i wanted",
+      "take a seat over there",
+      "bring me a glass of water",
+      "the meeting starts at noon",
+      "do you know where my phone is",
+      "move the chair closer to the window",
+      "how much does it cost",
+      "i will be back in ten minutes",
+      "pour some juice for the children",
+      "the garden looks lovely",
+      "stop the music",
+      "that is a beautiful picture",
+      "we are out of coffee",
+      "please turn the radio down",
+      "hand me the remote control",
+      "she called yesterday evening",
   };
   return kSet;
 }
@@ -285,6 +320,20 @@ inline const std::vector<std::string>& InGrammarTuning() {
       "yes",
       "take the can",
       "bring my cup there",
+      // added with the batch-CMN front end (2026-12-12)
+      "put the bottle next to the box",
+      "set that here",
+      "move this onto the plate",
+      "carry the book into the box",
+      "place my cup there",
+      "pick the spoon up",
+      "lift that bottle",
+      "hand me the straw",
+      "give the plate to me",
+      "pour that can into my cup",
+      "that is a spoon",
+      "a jar is a bottle",
+      "retry",
   };
   return kSet;
 }
@@ -305,6 +354,27 @@ inline const std::vector<std::string>& InGrammarHeldOut() {
       "set the can there",
       "this is a fork",
       "grasp that",
+      // added 2026-12-12 before any result on them was looked at
+      "put the cup on the plate",
+      "move that next to my cup",
+      "bring the spoon here",
+      "carry this there",
+      "set the bottle onto the box",
+      "place the straw into the cup",
+      "pick up this",
+      "pick that up",
+      "take my cup",
+      "lift the box",
+      "grasp the bottle",
+      "give me the can",
+      "hand the book to me",
+      "pour the can in the cup",
+      "this is a spoon",
+      "that is a knife",
+      "a flask is a bottle",
+      "a bowl is a cup",
+      "open",
+      "close",
   };
   return kSet;
 }

@@ -138,6 +138,9 @@ nlohmann::json UtteranceJson(const Utterance& u) {
   if (u.margin) {
     j["scores"] = {
         {"grammar", *u.grammar_score}, {"phone_loop", *u.phone_loop_score}, {"margin", *u.margin}};
+    if (u.worst_word_margin) j["scores"]["worst_word_margin"] = *u.worst_word_margin;
+    if (u.worst_words_margin) j["scores"]["worst_words_margin"] = *u.worst_words_margin;
+    if (u.rejection_score) j["scores"]["rejection_score"] = *u.rejection_score;
   }
   if (u.audio_seconds > 0.0) {
     j["audio_seconds"] = u.audio_seconds;

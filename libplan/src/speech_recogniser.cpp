@@ -15,8 +15,10 @@
 #include <logmath.h>
 #include <pocketsphinx.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -73,8 +75,12 @@ stereo::Expected<void> RecogniserOptions::Check() const {
   if (!(word_insertion_penalty > 0.0 && word_insertion_penalty <= 1.0)) {
     return stereo::Unexpected("speech: word_insertion_penalty must be in (0, 1]");
   }
+  if (worst_words < 1) return stereo::Unexpected("speech: worst_words must be >= 1");
   if (gaussians_per_codebook < 1)
     return stereo::Unexpected("speech: gaussians_per_codebook must be >= 1");
+  if (!(noise_floor_db >= 0.0)) return stereo::Unexpected("speech: noise_floor_db must be >= 0");
+  if (extra_args.size() % 2 != 0 || extra_grammar_args.size() % 2 != 0)
+    return stereo::Unexpected("speech: extra arguments come in -name value pairs");
   return {};
 }
 
@@ -85,6 +91,9 @@ struct Recogniser::Decoders {
   bool has_grammar = false;
   bool started = false;
   std::size_t samples_fed = 0;
+  std::mt19937 noise_rng;
+  double loudest_power = 0.0;
+  std::vector<std::int16_t> noisy, audio;
   std::chrono::steady_clock::duration busy{};
   ~Decoders() {
     if (grammar) ps_free(grammar);
@@ -135,6 +144,9 @@ stereo::Expected<std::unique_ptr<Recogniser>> Recogniser::Create(const Recognise
   std::vector<std::string> grammar_args = {"-wip", std::to_string(options.word_insertion_penalty),
                                            "-topn", std::to_string(options.gaussians_per_codebook)};
   grammar_args.insert(grammar_args.end(), mllr.begin(), mllr.end());
+  grammar_args.insert(grammar_args.end(), options.extra_args.begin(), options.extra_args.end());
+  grammar_args.insert(grammar_args.end(), options.extra_grammar_args.begin(),
+                      options.extra_grammar_args.end());
   d->grammar =
       NewDecoder(options.acoustic_model.string(), options.dictionary.string(), grammar_args);
   if (!d->grammar) {
@@ -146,6 +158,7 @@ stereo::Expected<std::unique_ptr<Recogniser>> Recogniser::Create(const Recognise
     std::vector<std::string> phone_args = {"-allphone_ci", "yes", "-topn",
                                            std::to_string(options.gaussians_per_codebook)};
     phone_args.insert(phone_args.end(), mllr.begin(), mllr.end());
+    phone_args.insert(phone_args.end(), options.extra_args.begin(), options.extra_args.end());
     d->phones =
         NewDecoder(options.acoustic_model.string(), options.dictionary.string(), phone_args);
     if (!d->phones ||
@@ -209,6 +222,9 @@ void Recogniser::Start() {
     ps_start_utt(ps);
   }
   d.started = true;
+  d.noise_rng.seed(12345u);
+  d.loudest_power = 0.0;
+  d.audio.clear();
   d.samples_fed = 0;
   d.busy = {};
 }
@@ -217,8 +233,26 @@ void Recogniser::Feed(std::span<const std::int16_t> samples) {
   Decoders& d = *decoders_;
   HMI_CHECK(d.started);
   const auto t0 = std::chrono::steady_clock::now();
-  ps_process_raw(d.grammar, samples.data(), samples.size(), FALSE, FALSE);
-  if (d.phones) ps_process_raw(d.phones, samples.data(), samples.size(), FALSE, FALSE);
+  if (options_.noise_floor_db > 0.0 && !samples.empty()) {
+    double power = 0.0;
+    for (std::int16_t x : samples) power += double(x) * double(x);
+    d.loudest_power = std::max(d.loudest_power, power / double(samples.size()));
+    const double sigma =
+        std::sqrt(d.loudest_power * std::pow(10.0, -options_.noise_floor_db / 10.0));
+    std::normal_distribution<double> gauss(0.0, sigma);
+    d.noisy.resize(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      d.noisy[i] = static_cast<std::int16_t>(
+          std::clamp(std::lround(samples[i] + gauss(d.noise_rng)), -32768L, 32767L));
+    }
+    samples = d.noisy;
+  }
+  if (options_.batch_cmn) {
+    d.audio.insert(d.audio.end(), samples.begin(), samples.end());
+  } else {
+    ps_process_raw(d.grammar, samples.data(), samples.size(), FALSE, FALSE);
+    if (d.phones) ps_process_raw(d.phones, samples.data(), samples.size(), FALSE, FALSE);
+  }
   d.samples_fed += samples.size();
   d.busy += std::chrono::steady_clock::now() - t0;
 }
@@ -228,6 +262,11 @@ Utterance Recogniser::Finish() {
   HMI_CHECK(d.started);
   const auto t0 = std::chrono::steady_clock::now();
   d.started = false;
+  if (options_.batch_cmn && !d.audio.empty()) {
+    ps_process_raw(d.grammar, d.audio.data(), d.audio.size(), FALSE, TRUE);
+    if (d.phones) ps_process_raw(d.phones, d.audio.data(), d.audio.size(), FALSE, TRUE);
+  }
+  d.audio.clear();
   ps_end_utt(d.grammar);
   if (d.phones) ps_end_utt(d.phones);
 
@@ -288,9 +327,17 @@ Utterance Recogniser::Finish() {
           kScoreScale *
           (logmath_log_to_ln(lmath, w.ascr) - logmath_log_to_ln(lmath, 1) * phone_ascr) /
           double(w.ef - w.sf + 1);
+      u.word_margins.push_back(m);
       if (!u.worst_word_margin || m < *u.worst_word_margin) u.worst_word_margin = m;
     }
-    u.rejection_score = *u.margin + options_.worst_word_weight * u.worst_word_margin.value_or(0.0);
+    // The mean of the worst_words lowest word margins (all words when there are fewer).
+    std::vector<double> sorted = u.word_margins;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t k = std::min(sorted.size(), options_.worst_words);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < k; ++i) sum += sorted[i];
+    if (k > 0) u.worst_words_margin = sum / double(k);
+    u.rejection_score = *u.margin + options_.worst_word_weight * u.worst_words_margin.value_or(0.0);
     const double z = (*u.rejection_score + options_.rejection_margin) / options_.confidence_scale;
     u.confidence = 1.0 / (1.0 + std::exp(-z));
     if (*u.rejection_score < -options_.rejection_margin) {

@@ -40,14 +40,16 @@ struct Utterance {
   std::string reason;             // why not understood ("nothing heard", "out of grammar: ...")
   std::string best_guess;         // the grammar search's answer, also when rejected
   // Recognised speech only: the scores behind the decision, natural log per speech frame.
-  std::optional<double> grammar_score;      // best grammar path
-  std::optional<double> phone_loop_score;   // best unconstrained phone sequence
-  std::optional<double> margin;             // grammar - phone loop (<= 0 in practice)
-  std::optional<double> worst_word_margin;  // the same, acoustic only, for the worst word
-  std::optional<double> rejection_score;    // margin + weight * worst_word_margin (the rule)
-  double audio_seconds = 0.0;               // length of the input audio
-  double decode_seconds = 0.0;              // wall-clock time spent decoding
-  std::vector<std::string> unspeakable;     // grammar nouns left out: not in the dictionary
+  std::optional<double> grammar_score;       // best grammar path
+  std::optional<double> phone_loop_score;    // best unconstrained phone sequence
+  std::optional<double> margin;              // grammar - phone loop (<= 0 in practice)
+  std::optional<double> worst_word_margin;   // the same, acoustic only, for the worst word
+  std::optional<double> worst_words_margin;  // the mean over the (three) worst words
+  std::optional<double> rejection_score;     // margin + weight * worst_words_margin (the rule)
+  std::vector<double> word_margins;          // per word of best_guess, acoustic, per frame
+  double audio_seconds = 0.0;                // length of the input audio
+  double decode_seconds = 0.0;               // wall-clock time spent decoding
+  std::vector<std::string> unspeakable;      // grammar nouns left out: not in the dictionary
 };
 
 // The DATASET.md "hmi-listen" object: text, words[{word,start,end}], confidence, understood,

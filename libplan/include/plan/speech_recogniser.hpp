@@ -4,15 +4,17 @@
 //
 // A grammar search always answers with some sentence of the grammar, so out-of-grammar speech
 // is caught by comparing its score with an unconstrained phone loop's on the same audio: both
-// decoders take each block as it arrives (as from a microphone); at the end of the utterance
+// decoders take the same audio (the whole recording at Finish(), normalised by its own cepstral
+// mean, see RecogniserOptions::batch_cmn); at the end of the utterance
 //   margin = (S_grammar - S_phone_loop) / N_speech        (natural log per 10 ms frame)
 // where N_speech counts the frames from the grammar path's first word to its last, and the phone
 // loop is weighted by the model's phone bigram (en-us-phone.lm.bin) as the grammar is by its
 // transitions (both include language weight and insertion penalties). In-grammar speech costs
 // the grammar little against the free phone loop (margin near 0); other speech costs it more,
-// often in one word the grammar lacks, so the worst word counts too:
-//   worst_word = min over words of (ascr_word - ascr_phone_loop over the word's frames) / frames
-//   score = margin + worst_word_weight * worst_word
+// often in a word or two the grammar lacks, so the worst words count too:
+//   word_margin = (ascr_word - ascr_phone_loop over the word's frames) / frames
+//   worst_words = the mean of the worst_words (3) lowest word margins (all, when fewer words)
+//   score = margin + worst_word_weight * worst_words
 // The utterance is rejected when score < -rejection_margin, and
 //   confidence = 1 / (1 + exp(-(score + rejection_margin) / confidence_scale))
 // (0.5 at the threshold). The threshold was chosen on a tuning set and is measured on others
@@ -27,6 +29,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "plan/speech.hpp"
 #include "plan/speech_grammar.hpp"
@@ -44,8 +47,9 @@ struct RecogniserOptions {
   // Rejection: speech whose score (natural log per frame against the phone loop, see above) is
   // below -rejection_margin is out of grammar. Chosen on the tuning corpus of docs/speech.md (the
   // strictest value that flags at most 10 % of its in-grammar sentences).
-  double rejection_margin = 7.5;
-  double worst_word_weight = 0.5;  // the worst word's share of the score
+  double rejection_margin = 6.3;
+  double worst_word_weight = 1.0;  // the worst words' share of the score
+  std::size_t worst_words = 3;     // how many of the lowest word margins are averaged
   double confidence_scale = 1.0;   // width of the confidence's logistic, same units
   bool phone_loop = true;          // false: no rejection (confidence 1 for any answer)
   // Decoder settings, chosen by a small sweep on the synthetic command corpus (docs/speech.md):
@@ -53,11 +57,27 @@ struct RecogniserOptions {
   // and -topn (Gaussians scored per codebook, default 4).
   double word_insertion_penalty = 0.1;
   int gaussians_per_codebook = 8;
-  // Each Start() begins from the model's initial cepstral mean (reproducible per recording);
-  // false: the mean adapts across recordings, as it would on a live microphone.
+  // With batch_cmn = false only: each Start() begins from the model's initial cepstral mean
+  // (reproducible per recording); false: the mean adapts across recordings, as it would on a
+  // live microphone.
   bool reset_cepstral_mean = true;
   std::size_t block_samples = 1024;  // Decode(): samples per block fed (64 ms at 16 kHz)
-  // Validity: a positive block size and scale, a non-negative margin.
+  // The front end as the model was trained (its feat.params: -cmn batch): each recording is
+  // decoded at Finish() in one piece, normalised by its own cepstral mean. Feed() then only
+  // buffers; the decode time is spent at Finish(). false: decoded block by block as fed, from the
+  // running (prior) mean, which in 5prealpha only moves between recordings.
+  bool batch_cmn = true;
+  // A noise floor: white Gaussian noise (fixed seed per recording) at this many dB below the
+  // loudest block fed so far is added before decoding, since no recording the model was trained
+  // on is as clean as synthetic speech's digital silence; 0: none. A real microphone's own floor
+  // is usually above it, so it changes little there (docs/speech.md).
+  double noise_floor_db = 50.0;
+  // Extra pocketsphinx arguments ("-name", "value", ...): for both decoders, and for the
+  // grammar search only. Empty by default (the measured settings above are the defaults).
+  std::vector<std::string> extra_args;
+  std::vector<std::string> extra_grammar_args;
+  // Validity: a positive block size and scale, a non-negative margin and noise floor, an even
+  // number of extra arguments.
   stereo::Expected<void> Check() const;
 };
 
