@@ -98,7 +98,11 @@ struct Peak {
 
 // The sub-pixel centres of a row's candidate peaks (xs, increasing; see stripe_scan.hpp) into
 // `peaks`; returns how many. A candidate inside the previous peak's plateau or saturated run is
-// not a peak of its own.
+// not a peak of its own. Not inlined into ExtractStripes, so that its loop keeps its state in
+// registers.
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
 int PeakCentres(const std::uint8_t* d, const std::uint8_t* raw, int width, const std::int32_t* xs,
                 int candidates, Peak* peaks) {
   const auto& ln = LogTable();
