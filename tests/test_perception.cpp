@@ -40,7 +40,7 @@ struct Totals {
 Totals RunPipeline(const stereo::PerceptionOptions& options) {
   Totals totals;
   for (const auto& r : Scenes()) {
-    const auto stripes = stereo::ExtractScene(r.scene, options.stripes);
+    const auto stripes = stereo::ExtractScene(r.scene, options);
     EXPECT_TRUE(stripes.has_value());
     if (!stripes) continue;
     const auto frame = stereo::RecoverScene(r.scene, *stripes, options);

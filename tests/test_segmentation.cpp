@@ -1,6 +1,7 @@
 // Segmentation mechanics on point sets made by hand: table points removed, separate objects
 // apart, a yawed box's footprint rectangle, small clusters dropped, bad options refused; thin
-// objects below the table band found from a noisy table and not invented from noise alone.
+// objects below the table band found from a noisy table and not invented from noise alone; a
+// ridge of the ambient images lying on the table made a thin object.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -220,3 +221,41 @@ TEST(Segmentation, BadThinObjectOptionsAreRefused) {
 }
 
 }  // namespace
+
+// A ridge of the ambient images triangulated: points every 2 mm along world Y at x, from y0 to
+// y1, at height z.
+stereo::StripePolyline Ridge(double x, double y0, double y1, double z) {
+  stereo::StripePolyline p;
+  for (double y = y0; y <= y1 + 1e-9; y += 0.002) p.points.emplace_back(x, y, z);
+  return p;
+}
+
+TEST(Segmentation, ARidgeLyingOnTheTableIsAThinObject) {
+  // A straw's ridge 4 mm above the table, in two pieces 2 cm apart end to end: one thin object
+  // along world Y, 20 cm long. A ridge 5 cm up (a highlight on a can) and one beside a blob (a
+  // straw already found there) are not.
+  std::vector<stereo::StripePolyline> stripes;
+  AddBoxTop(stripes, {0.70, 0.0}, 0.0, {0.06, 0.06}, 0.10);
+  const auto first = stereo::SegmentObjects(stripes, {});
+  ASSERT_TRUE(first.has_value());
+  ASSERT_EQ(first->blobs.size(), 1u);
+  const std::vector<stereo::StripePolyline> ridges = {
+      Ridge(0.50, -0.10, 0.0, 0.004), Ridge(0.50, 0.02, 0.10, 0.004),
+      Ridge(0.60, -0.05, 0.05, 0.05), Ridge(0.715, -0.10, 0.10, 0.004)};
+  stereo::Segmentation out = *first;
+  stereo::AddRidgeObjects(ridges, {}, out);
+  ASSERT_EQ(out.blobs.size(), 2u);
+  EXPECT_EQ(out.ridge_objects, 1);
+  EXPECT_EQ(out.thin_objects, 1);
+  const stereo::Blob& straw = out.blobs[1];
+  EXPECT_EQ(straw.id, 1);
+  EXPECT_NEAR(straw.centroid.x(), 0.50, 1e-6);
+  EXPECT_NEAR(straw.centroid.y(), 0.0, 1e-6);
+  EXPECT_NEAR(std::abs(straw.yaw), std::numbers::pi / 2, 1e-6);
+  EXPECT_NEAR(straw.size.x(), 0.20, 1e-6);
+  EXPECT_NEAR(straw.height, 0.004, 1e-9);
+  // A 3 cm ridge is shorter than ridge_min_length_m: nothing.
+  stereo::Segmentation none = *first;
+  stereo::AddRidgeObjects(std::vector{Ridge(0.50, 0.0, 0.03, 0.004)}, {}, none);
+  EXPECT_EQ(none.blobs.size(), 1u);
+}

@@ -7,7 +7,7 @@ namespace plan {
 stereo::Expected<ScenePointing> PerceiveAndPoint(const stereo::Scene& scene,
                                                  const ScenePointingOptions& options) {
   ScenePointing out;
-  auto stripes = stereo::ExtractScene(scene, options.perception.stripes);
+  auto stripes = stereo::ExtractScene(scene, options.perception);
   if (!stripes) return stripes.error();
   out.stripes = std::move(*stripes);
   auto perception = stereo::RecoverScene(scene, out.stripes, options.perception);

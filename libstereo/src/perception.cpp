@@ -26,6 +26,7 @@ Expected<void> PerceptionOptions::Validate() const {
   if (auto v = stripes.Validate(); !v) return v.error();
   if (auto v = match.Validate(); !v) return v.error();
   if (auto v = segmentation.Validate(); !v) return v.error();
+  if (auto v = ridges.Validate(); !v) return Error{"ridges: " + v.error().message};
   if (!(max_height_m > 0.0 && max_height_m < 2.0)) {
     return Error{"max_height_m must be in (0, 2) metres, got " + std::to_string(max_height_m)};
   }
@@ -42,7 +43,17 @@ std::size_t Perception::points() const {
   return n;
 }
 
-Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
+StripeExtractionOptions RidgeExtractionOptions() {
+  StripeExtractionOptions options;
+  options.noise_k = 4.0;
+  options.min_length = 20;
+  return options;
+}
+
+namespace {
+
+Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions& options,
+                               const StripeExtractionOptions* ridges) {
   const auto t0 = std::chrono::steady_clock::now();
   if (auto v = ValidateCamera(scene.left, "cameras.left"); !v) return v.error();
   if (auto v = ValidateCamera(scene.right, "cameras.right"); !v) return v.error();
@@ -79,8 +90,27 @@ Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOp
   if (!right) return Error{"right: " + right.error().message};
   out.left = std::move(*left);
   out.right = std::move(*right);
+  if (ridges && !left_ambient.empty() && !right_ambient.empty()) {
+    auto left_ridges = ExtractStripes(left_ambient, cv::Mat(), *ridges);
+    if (!left_ridges) return Error{"left ambient: " + left_ridges.error().message};
+    auto right_ridges = ExtractStripes(right_ambient, cv::Mat(), *ridges);
+    if (!right_ridges) return Error{"right ambient: " + right_ridges.error().message};
+    out.ridges_left = std::move(*left_ridges);
+    out.ridges_right = std::move(*right_ridges);
+  }
   out.extraction_ms = MillisecondsSince(t0);
   return out;
+}
+
+}  // namespace
+
+Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
+  return Extract(scene, options, nullptr);
+}
+
+Expected<SceneStripes> ExtractScene(const Scene& scene, const PerceptionOptions& options) {
+  if (auto v = options.Validate(); !v) return v.error();
+  return Extract(scene, options.stripes, options.find_ridges ? &options.ridges : nullptr);
 }
 
 Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripes,
@@ -132,13 +162,26 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
   auto blobs = SegmentObjects(out.polylines, segmentation);
   if (!blobs) return blobs.error();
   out.segmentation = std::move(*blobs);
+  if (options.find_ridges && !stripes.ridges_left.segments.empty() &&
+      !stripes.ridges_right.segments.empty()) {
+    auto ridges = MatchSegments(stripes.ridges_left.segments, stripes.ridges_right.segments,
+                                out.match, Matcher::kOrdered);
+    if (!ridges) return Error{"ridges: " + ridges.error().message};
+    std::vector<SegmentPairIndex> ridge_pairs;
+    ridge_pairs.reserve(ridges->pairs.size());
+    for (const auto& p : ridges->pairs) ridge_pairs.push_back({p.left, p.right});
+    out.ridge_polylines =
+        TriangulatePairs(stripes.ridges_left.segments, stripes.ridges_right.segments, ridge_pairs,
+                         P_left, P_right, options.refine_triangulation);
+    AddRidgeObjects(out.ridge_polylines, segmentation, out.segmentation);
+  }
   out.timing.segmentation_ms = MillisecondsSince(t3);
   return out;
 }
 
 Expected<Perception> Perceive(const Scene& scene, const PerceptionOptions& options) {
   if (auto v = options.Validate(); !v) return v.error();
-  auto stripes = ExtractScene(scene, options.stripes);
+  auto stripes = ExtractScene(scene, options);
   if (!stripes) return stripes.error();
   return RecoverScene(scene, *stripes, options);
 }

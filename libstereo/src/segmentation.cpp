@@ -344,6 +344,15 @@ Expected<void> SegmentationOptions::Validate() const {
     return Unexpected("thin_whole_polyline_share must be in (0, 1]");
   if (!(thin_line_band_m > 0.0 && thin_line_band_m < 1.0))
     return Unexpected("thin_line_band_m must be in (0, 1) metres");
+  if (!(ridge_min_height_m >= 0.0 && ridge_max_height_m > ridge_min_height_m &&
+        ridge_max_height_m < 1.0)) {
+    return Unexpected(
+        "ridge heights must satisfy 0 <= ridge_min_height_m < ridge_max_height_m < 1");
+  }
+  if (ridge_min_points < 2) return Unexpected("ridge_min_points must be at least 2");
+  if (!(ridge_min_share >= 0.0 && ridge_min_share <= 1.0))
+    return Unexpected("ridge_min_share must be in [0, 1]");
+  if (!(ridge_min_length_m >= 0.0)) return Unexpected("ridge_min_length_m must be >= 0");
   return {};
 }
 

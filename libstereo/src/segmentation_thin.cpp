@@ -154,6 +154,66 @@ std::vector<int> AlongBestLine(const std::vector<Eigen::Vector3d>& raised,
 
 }  // namespace
 
+// A thin object's blob from its members (indices into `points`): the footprint rectangle's
+// centre would follow the few extreme points across a thin object; its axis through the points'
+// mean (the least-squares line), from end to end, is steadier: the centroid is the middle of
+// that span, the yaw its direction, size.x() its length and size.y() its width.
+Blob ThinBlob(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& members, int id,
+              double table_z) {
+  const int count = static_cast<int>(members.size());
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const int i : members) mean += points[i].head<2>();
+  mean /= count;
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const int i : members) {
+    const Eigen::Vector2d d = points[i].head<2>() - mean;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
+  const Eigen::Vector2d axis = eigen.eigenvectors().col(1);
+  const Eigen::Vector2d normal(-axis.y(), axis.x());
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  double across_lo = lo, across_hi = -lo;
+  for (const int i : members) {
+    const double t = axis.dot(points[i].head<2>() - mean);
+    const double u = normal.dot(points[i].head<2>() - mean);
+    lo = std::min(lo, t), hi = std::max(hi, t);
+    across_lo = std::min(across_lo, u), across_hi = std::max(across_hi, u);
+  }
+  Blob blob = MakeBlob(points, members, id, table_z);
+  blob.centroid.head<2>() = mean + axis * (0.5 * (lo + hi));
+  double yaw = std::atan2(axis.y(), axis.x());
+  if (yaw > std::numbers::pi / 2) yaw -= std::numbers::pi;
+  if (yaw <= -std::numbers::pi / 2) yaw += std::numbers::pi;
+  blob.yaw = yaw;
+  blob.size.head<2>() = Eigen::Vector2d(hi - lo, across_hi - across_lo);
+  return blob;
+}
+
+// Whether a point comes within r (in the plane) of any of the blobs' footprints.
+class BlobClearance {
+ public:
+  BlobClearance(const std::vector<Blob>& blobs, double r) : blobs_(blobs), r_(r) {
+    for (const Blob& blob : blobs_) {
+      Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Vector2d hi = -lo;
+      for (const Eigen::Vector2d& v : blob.footprint_hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      boxes_.emplace_back(lo, hi);
+    }
+  }
+  bool Near(const Eigen::Vector3d& p) const {
+    for (std::size_t b = 0; b < boxes_.size(); ++b) {
+      if (NearFootprint(blobs_[b], boxes_[b].first, boxes_[b].second, p.head<2>(), r_)) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::vector<Blob> blobs_;  // a copy: the caller appends to its own
+  double r_;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // each hull's corners
+};
+
 void FindThinObjects(std::span<const StripePolyline> polylines, const SegmentationOptions& options,
                      Segmentation& out) {
   // One pass: every other table point into the noise's histograms, and the points that may be
@@ -183,26 +243,11 @@ void FindThinObjects(std::span<const StripePolyline> polylines, const Segmentati
   noise.Finish();
   if (noise.empty()) return;  // too little table to measure its noise
   // Raised: above k sigma of the table's noise there, and not near a blob's footprint (its foot).
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes;  // each hull's corners
-  for (const Blob& blob : out.blobs) {
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d hi = -lo;
-    for (const Eigen::Vector2d& v : blob.footprint_hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    boxes.emplace_back(lo, hi);
-  }
-  auto near_a_blob = [&](const Eigen::Vector3d& p) {
-    for (std::size_t b = 0; b < out.blobs.size(); ++b) {
-      if (NearFootprint(out.blobs[b], boxes[b].first, boxes[b].second, p.head<2>(),
-                        options.thin_clearance_m)) {
-        return true;
-      }
-    }
-    return false;
-  };
+  const BlobClearance clearance(out.blobs, options.thin_clearance_m);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < raised.size(); ++i) {
     const Eigen::Vector3d& p = raised[i];
-    if (p.z() - options.table_z > options.thin_noise_k * noise.Sigma(p) && !near_a_blob(p)) {
+    if (p.z() - options.table_z > options.thin_noise_k * noise.Sigma(p) && !clearance.Near(p)) {
       raised[kept] = p, raised_index[kept] = raised_index[i],
       raised_polyline[kept] = raised_polyline[i];
       ++kept;
@@ -238,45 +283,90 @@ void FindThinObjects(std::span<const StripePolyline> polylines, const Segmentati
                               longest_run > options.thin_max_polyline_share * count)) {
       continue;
     }
-    // Extent along the principal axis of the footprint.
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const int i : members) mean += raised[i].head<2>();
-    mean /= count;
-    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-    for (const int i : members) {
-      const Eigen::Vector2d d = raised[i].head<2>() - mean;
-      scatter += d * d.transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
-    const Eigen::Vector2d axis = eigen.eigenvectors().col(1);
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const int i : members) {
-      const double t = axis.dot(raised[i].head<2>() - mean);
-      lo = std::min(lo, t), hi = std::max(hi, t);
-    }
-    if (hi - lo < options.thin_min_length_m) continue;
-    // The footprint rectangle's centre would follow the few extreme points across a thin
-    // object; its axis through the points' mean (the least-squares line), from end to end, is
-    // steadier: the centroid is the middle of that span, the yaw and length its own.
-    double across_lo = std::numeric_limits<double>::infinity(), across_hi = -across_lo;
-    const Eigen::Vector2d normal(-axis.y(), axis.x());
-    for (const int i : members) {
-      const double t = normal.dot(raised[i].head<2>() - mean);
-      across_lo = std::min(across_lo, t), across_hi = std::max(across_hi, t);
-    }
-    const int id = static_cast<int>(out.blobs.size());
-    for (const int i : members) out.labels[raised_index[i]] = id;
-    Blob blob = MakeBlob(raised, members, id, options.table_z);
-    const Eigen::Vector2d middle = mean + axis * (0.5 * (lo + hi));
-    blob.centroid.head<2>() = middle;
-    double yaw = std::atan2(axis.y(), axis.x());
-    if (yaw > std::numbers::pi / 2) yaw -= std::numbers::pi;
-    if (yaw <= -std::numbers::pi / 2) yaw += std::numbers::pi;
-    blob.yaw = yaw;
-    blob.size.head<2>() = Eigen::Vector2d(hi - lo, across_hi - across_lo);
-    out.blobs.push_back(std::move(blob));
+    const Blob blob =
+        ThinBlob(raised, members, static_cast<int>(out.blobs.size()), options.table_z);
+    if (blob.size.x() < options.thin_min_length_m) continue;
+    for (const int i : members) out.labels[raised_index[i]] = blob.id;
+    out.blobs.push_back(blob);
     ++out.thin_objects;
   }
 }
 
 }  // namespace stereo::segmentation_internal
+
+namespace stereo {
+
+void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationOptions& options,
+                     Segmentation& out) {
+  using segmentation_internal::BlobClearance;
+  using segmentation_internal::ThinBlob;
+  const BlobClearance clearance(out.blobs, options.thin_clearance_m);
+  // Each ridge's points between the two heights, when enough of them and none near a blob.
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::vector<int>> pieces;
+  for (const StripePolyline& ridge : ridges) {
+    std::vector<int> piece;
+    bool clear = true;
+    for (const Eigen::Vector3d& p : ridge.points) {
+      const double h = p.z() - options.table_z;
+      if (!(h > options.ridge_min_height_m && h < options.ridge_max_height_m)) continue;
+      if (clearance.Near(p)) {
+        clear = false;
+        break;
+      }
+      piece.push_back(static_cast<int>(points.size()));
+      points.push_back(p);
+    }
+    const double needed =
+        std::max<double>(options.ridge_min_points, options.ridge_min_share * ridge.points.size());
+    if (clear && static_cast<double>(piece.size()) >= needed) pieces.push_back(std::move(piece));
+  }
+  // Longest first; a piece on an object's line (every point within the band) whose span comes
+  // within 3 cm of the object's joins it.
+  std::stable_sort(pieces.begin(), pieces.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  constexpr double kJoin = 0.03;
+  std::vector<std::vector<int>> objects;
+  std::vector<Blob> fitted;
+  for (const std::vector<int>& piece : pieces) {
+    const Blob line = ThinBlob(points, piece, 0, options.table_z);
+    const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
+    const Eigen::Vector2d normal(-axis.y(), axis.x());
+    bool straight = true;
+    for (const int i : piece) {
+      straight = straight && std::abs(normal.dot(points[i].head<2>() - line.centroid.head<2>())) <=
+                                 options.thin_line_band_m;
+    }
+    if (!straight) continue;
+    bool joined = false;
+    for (std::size_t o = 0; o < objects.size() && !joined; ++o) {
+      const Blob& f = fitted[o];
+      const Eigen::Vector2d f_axis(std::cos(f.yaw), std::sin(f.yaw));
+      const Eigen::Vector2d f_normal(-f_axis.y(), f_axis.x());
+      bool on_line = true;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const int i : piece) {
+        const Eigen::Vector2d d = points[i].head<2>() - f.centroid.head<2>();
+        on_line = on_line && std::abs(f_normal.dot(d)) <= options.thin_line_band_m;
+        lo = std::min(lo, f_axis.dot(d)), hi = std::max(hi, f_axis.dot(d));
+      }
+      const double half = 0.5 * f.size.x();
+      if (on_line && lo < half + kJoin && hi > -half - kJoin) {
+        objects[o].insert(objects[o].end(), piece.begin(), piece.end());
+        fitted[o] = ThinBlob(points, objects[o], 0, options.table_z);
+        joined = true;
+      }
+    }
+    if (!joined) objects.push_back(piece), fitted.push_back(line);
+  }
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    if (fitted[o].size.x() < options.ridge_min_length_m) continue;
+    Blob blob = fitted[o];
+    blob.id = static_cast<int>(out.blobs.size());
+    out.blobs.push_back(std::move(blob));
+    ++out.thin_objects;
+    ++out.ridge_objects;
+  }
+}
+
+}  // namespace stereo

@@ -69,6 +69,8 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
       ->capture_default_str();
   app.add_flag("--no-thin-objects{false}", o.segmentation.find_thin_objects,
                "no second pass for thin objects below --above-table (straws)");
+  app.add_flag("--no-ridges{false}", o.find_ridges,
+               "no thin objects from the ambient images' ridges (straws along the stripes)");
   app.add_option("--thin-noise-k", o.segmentation.thin_noise_k,
                  "a thin object's points stand this many table-noise sigmas high")
       ->capture_default_str();

@@ -96,7 +96,7 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
     out.broken = truth.error().message;
     return out;
   }
-  const auto stripes = stereo::ExtractScene(*scene, base.stripes);
+  const auto stripes = stereo::ExtractScene(*scene, base);
   if (!stripes) {
     out.broken = folder.string() + ": " + stripes.error().message;
     return out;

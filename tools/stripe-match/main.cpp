@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
 
   const auto scene = stereo::ReadScene(scene_folder);
   if (!scene) return tools::BadInput(kTool, scene.error().message);
-  const auto stripes = stereo::ExtractScene(*scene, perception_options.stripes);
+  const auto stripes = stereo::ExtractScene(*scene, perception_options);
   if (!stripes)
     return tools::BadInput(kTool, scene_folder.string() + ": " + stripes.error().message);
   const auto frame = stereo::RecoverScene(*scene, *stripes, perception_options);

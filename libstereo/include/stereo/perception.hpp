@@ -34,6 +34,10 @@ namespace stereo {
 // for the paper's matcher.
 MatchOptions PerceptionMatchOptions();
 
+// The extractor's options for ridges in an ambient image: a higher threshold (the table's
+// texture makes short ridges everywhere) and longer segments than for stripes.
+StripeExtractionOptions RidgeExtractionOptions();
+
 struct PerceptionOptions {
   StripeExtractionOptions stripes;
   Matcher matcher = Matcher::kOrdered;
@@ -51,12 +55,23 @@ struct PerceptionOptions {
   bool refine_triangulation = false;
   bool segment = true;  // false: no segmentation (no blobs), e.g. to score matching alone
   SegmentationOptions segmentation;  // table_z is taken from the scene
+  // Thin objects the stripes miss (a straw lying along them, between two stripes, is crossed
+  // by none): in the ambient images a straw is a thin bright line, which the stripe extractor
+  // finds as it finds a stripe. Those nearly vertical ridges are matched and triangulated as
+  // stripes are; a ridge lying on the table (SegmentationOptions::ridge_*) is a thin object.
+  // Needs the scene's ambient images; without them nothing is done.
+  bool find_ridges = true;
+  StripeExtractionOptions ridges = RidgeExtractionOptions();
   Expected<void> Validate() const;
 };
 
 struct SceneStripes {
   StripeExtraction left;
   StripeExtraction right;
+  // Ridges of the ambient images (PerceptionOptions::find_ridges), in the same pixels; empty
+  // when not asked for or the scene has no ambient images.
+  StripeExtraction ridges_left;
+  StripeExtraction ridges_right;
   double extraction_ms = 0.0;  // both images, with the rectification when there was one
   // The matrices of the images the segments come from: the scene's own, or the rectified ones.
   Matrix34d P_left = Matrix34d::Zero();
@@ -79,7 +94,8 @@ struct PerceptionTiming {
 struct Perception {
   MatchOptions match;  // as used, with the working-volume window filled in
   MatchResult matched;
-  std::vector<StripePolyline> polylines;  // one per pair with shared rows
+  std::vector<StripePolyline> polylines;        // one per pair with shared rows
+  std::vector<StripePolyline> ridge_polylines;  // the ambient images' ridges, matched
   Segmentation segmentation;
   PerceptionTiming timing;
   std::size_t points() const;
@@ -90,6 +106,8 @@ struct Perception {
 // resampled; IsRectified). Errors name the side ("left: ...").
 Expected<SceneStripes> ExtractScene(const Scene& scene,
                                     const StripeExtractionOptions& options = {});
+// The same with options.stripes, and the ambient images' ridges when options.find_ridges.
+Expected<SceneStripes> ExtractScene(const Scene& scene, const PerceptionOptions& options);
 
 // Matching, triangulation and segmentation of extracted stripes. Errors: bad options, a rig the
 // working volume cannot be computed for (not parallel, swapped, camera below the table).

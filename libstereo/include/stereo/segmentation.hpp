@@ -79,6 +79,16 @@ struct SegmentationOptions {
   double thin_min_length_m = 0.06;  // extent along its principal axis
   double thin_line_band_m = 0.005;  // its points lie this close to one line (it is straight)
 
+  // Ridges (AddRidgeObjects): a triangulated ridge of the ambient images is a thin object when
+  // at least ridge_min_share of its points, and ridge_min_points, lie between the two heights,
+  // along one line (thin_line_band_m) over at least ridge_min_length_m, and none comes within
+  // thin_clearance_m of a blob's footprint (a highlight on a can, or a straw already found).
+  double ridge_min_height_m = 0.001;
+  double ridge_max_height_m = 0.015;
+  int ridge_min_points = 15;
+  double ridge_min_share = 0.8;
+  double ridge_min_length_m = 0.04;
+
   Expected<void> Validate() const;
 };
 
@@ -97,8 +107,9 @@ struct Segmentation {
   std::vector<Blob> blobs;  // largest first, then the thin objects; ids 0, 1, ...
   int table_points = 0;
   int outliers = 0;
-  int jump_points = 0;   // dropped by max_row_step_m
-  int thin_objects = 0;  // blobs found by the thin-object pass (counted in `blobs`)
+  int jump_points = 0;    // dropped by max_row_step_m
+  int thin_objects = 0;   // blobs found by the thin-object pass (counted in `blobs`)
+  int ridge_objects = 0;  // of those, found from the ambient images' ridges
   // For each input point (polylines in order, then their points): its blob id, or -1 (table,
   // outlier or noise cluster).
   std::vector<int> labels;
@@ -106,5 +117,12 @@ struct Segmentation {
 
 Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
                                       const SegmentationOptions& options);
+
+// Thin objects from triangulated ridges of the ambient images (see ridge_* above), appended to
+// out.blobs and counted in out.thin_objects and out.ridge_objects; pieces of one ridge that lie
+// on one line within 3 cm of each other end to end are one object. `options` as given to
+// SegmentObjects (valid).
+void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationOptions& options,
+                     Segmentation& out);
 
 }  // namespace stereo
