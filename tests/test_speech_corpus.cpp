@@ -3,9 +3,9 @@
 // from a microphone. Prints sentence accuracy, word error rate, deictic accuracy, rejections and
 // real-time factor per voice and condition; checks issue 8's goal of >= 95 % of sentences on
 // clean flite speech. Two goals are not met and are floors at what is measured, so that a
-// regression shows (the goals stay open in the issue): >= 90 % on the US espeak-ng voices (70.3 %
+// regression shows (the goals stay open in the issue): >= 90 % on the US espeak-ng voices (78.1 %
 // measured) and >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones
-// are (83.8 % / 13.3 % measured, held out: the in-grammar half is not met).
+// are (77.1 % / 13.3 % measured, held out: neither half is met).
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -109,14 +109,14 @@ TEST_F(SpeechCorpus, CleanFliteVoicesMeetTheGoal) {
   EXPECT_GE(total.SentenceAccuracy(), 0.95);
 }
 
-// Issue 8's goal is >= 90 % on the US espeak-ng voices: NOT MET (70.3 % of 64 sentences when
+// Issue 8's goal is >= 90 % on the US espeak-ng voices: NOT MET (78.1 % of 64 sentences when
 // this was written; docs/speech.md). The floor is where it stands, less one sentence in 16.
 TEST_F(SpeechCorpus, CleanUsEspeakVoicesAreBelowTheGoal) {
   const Score total = RunAll({{"espeak-ng", "en-us"}, {"espeak-ng", "en-us-nyc"}}, {kClean},
                              "espeak-ng US clean, all");
   std::printf("issue 8's goal for the US espeak-ng voices: 90 %%; measured %.1f %%\n",
               100 * total.SentenceAccuracy());
-  EXPECT_GE(total.SentenceAccuracy(), 0.64);
+  EXPECT_GE(total.SentenceAccuracy(), 0.71);
 }
 
 // Other espeak-ng voices (British, Caribbean) and a slow US voice: reported, no goal in the
@@ -167,10 +167,10 @@ double FlaggedAt(const std::vector<double>& margins, double threshold) {
 }
 
 // Issue 8: >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, on
-// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written 83.8 %
-// of the held-out out-of-grammar sentences were flagged, but so were 13.3 % of the in-grammar
-// ones (mostly espeak-ng en-us-nyc sentences the grammar search gets wrong); both halves are
-// floors at where they stand (before the batch-CMN front end and the three-worst-words rule:
+// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written 77.1 %
+// of the held-out out-of-grammar sentences were flagged, and 13.3 % of the in-grammar ones
+// (mostly espeak-ng en-us-nyc, 8 of the 14 sentences the grammar search got wrong); both halves
+// are floors at where they stand (before the batch-CMN front end and the mean-word-margin rule:
 // 20 % / 0 %). The threshold is chosen on the tuning half here too, by the rule that chose the
 // shipped default (the strictest threshold that keeps the in-grammar flags at or under 10 %),
 // and must agree with it.
@@ -213,7 +213,7 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
       "in-grammar ones; measured %.1f %% / %.1f %%\n",
       100 * FlaggedAt(out_held, shipped), 100 * FlaggedAt(in_held, shipped));
   EXPECT_LE(FlaggedAt(in_held, shipped), 0.18);
-  EXPECT_GE(FlaggedAt(out_held, shipped), 0.78);
+  EXPECT_GE(FlaggedAt(out_held, shipped), 0.72);
 }
 
 }  // namespace

@@ -75,7 +75,6 @@ stereo::Expected<void> RecogniserOptions::Check() const {
   if (!(word_insertion_penalty > 0.0 && word_insertion_penalty <= 1.0)) {
     return stereo::Unexpected("speech: word_insertion_penalty must be in (0, 1]");
   }
-  if (worst_words < 1) return stereo::Unexpected("speech: worst_words must be >= 1");
   if (gaussians_per_codebook < 1)
     return stereo::Unexpected("speech: gaussians_per_codebook must be >= 1");
   if (!(noise_floor_db >= 0.0)) return stereo::Unexpected("speech: noise_floor_db must be >= 0");
@@ -144,6 +143,9 @@ stereo::Expected<std::unique_ptr<Recogniser>> Recogniser::Create(const Recognise
   std::vector<std::string> grammar_args = {"-wip", std::to_string(options.word_insertion_penalty),
                                            "-topn", std::to_string(options.gaussians_per_codebook)};
   grammar_args.insert(grammar_args.end(), mllr.begin(), mllr.end());
+  if (!options.alternative_pronunciations) {
+    grammar_args.insert(grammar_args.end(), {"-fsgusealtpron", "no"});
+  }
   grammar_args.insert(grammar_args.end(), options.extra_args.begin(), options.extra_args.end());
   grammar_args.insert(grammar_args.end(), options.extra_grammar_args.begin(),
                       options.extra_grammar_args.end());
@@ -330,10 +332,11 @@ Utterance Recogniser::Finish() {
       u.word_margins.push_back(m);
       if (!u.worst_word_margin || m < *u.worst_word_margin) u.worst_word_margin = m;
     }
-    // The mean of the worst_words lowest word margins (all words when there are fewer).
+    // The mean of the worst_words lowest word margins (0 or fewer words: of all of them).
     std::vector<double> sorted = u.word_margins;
     std::sort(sorted.begin(), sorted.end());
-    const std::size_t k = std::min(sorted.size(), options_.worst_words);
+    const std::size_t k =
+        options_.worst_words == 0 ? sorted.size() : std::min(sorted.size(), options_.worst_words);
     double sum = 0.0;
     for (std::size_t i = 0; i < k; ++i) sum += sorted[i];
     if (k > 0) u.worst_words_margin = sum / double(k);

@@ -44,7 +44,7 @@ struct Utterance {
   std::optional<double> phone_loop_score;    // best unconstrained phone sequence
   std::optional<double> margin;              // grammar - phone loop (<= 0 in practice)
   std::optional<double> worst_word_margin;   // the same, acoustic only, for the worst word
-  std::optional<double> worst_words_margin;  // the mean over the (three) worst words
+  std::optional<double> worst_words_margin;  // the mean over the worst words (default all)
   std::optional<double> rejection_score;     // margin + weight * worst_words_margin (the rule)
   std::vector<double> word_margins;          // per word of best_guess, acoustic, per frame
   double audio_seconds = 0.0;                // length of the input audio

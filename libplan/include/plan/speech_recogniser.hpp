@@ -13,7 +13,7 @@
 // the grammar little against the free phone loop (margin near 0); other speech costs it more,
 // often in a word or two the grammar lacks, so the worst words count too:
 //   word_margin = (ascr_word - ascr_phone_loop over the word's frames) / frames
-//   worst_words = the mean of the worst_words (3) lowest word margins (all, when fewer words)
+//   worst_words = the mean of the worst_words lowest word margins (default 0: of all words)
 //   score = margin + worst_word_weight * worst_words
 // The utterance is rejected when score < -rejection_margin, and
 //   confidence = 1 / (1 + exp(-(score + rejection_margin) / confidence_scale))
@@ -47,9 +47,9 @@ struct RecogniserOptions {
   // Rejection: speech whose score (natural log per frame against the phone loop, see above) is
   // below -rejection_margin is out of grammar. Chosen on the tuning corpus of docs/speech.md (the
   // strictest value that flags at most 10 % of its in-grammar sentences).
-  double rejection_margin = 6.3;
-  double worst_word_weight = 1.0;  // the worst words' share of the score
-  std::size_t worst_words = 3;     // how many of the lowest word margins are averaged
+  double rejection_margin = 5.4;
+  double worst_word_weight = 1.0;  // the word margins' share of the score
+  std::size_t worst_words = 0;     // how many of the lowest word margins are averaged; 0: all
   double confidence_scale = 1.0;   // width of the confidence's logistic, same units
   bool phone_loop = true;          // false: no rejection (confidence 1 for any answer)
   // Decoder settings, chosen by a small sweep on the synthetic command corpus (docs/speech.md):
@@ -57,6 +57,10 @@ struct RecogniserOptions {
   // and -topn (Gaussians scored per codebook, default 4).
   double word_insertion_penalty = 0.1;
   int gaussians_per_codebook = 8;
+  // The grammar search uses the dictionary's variant pronunciations ("that(2)" DH AH T, "the(2)"
+  // DH IY; pocketsphinx's -fsgusealtpron). Off: the first pronunciation of each word only, which
+  // measured better (reduced "that" took many a "the", docs/speech.md).
+  bool alternative_pronunciations = false;
   // With batch_cmn = false only: each Start() begins from the model's initial cepstral mean
   // (reproducible per recording); false: the mean adapts across recordings, as it would on a
   // live microphone.
