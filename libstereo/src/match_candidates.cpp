@@ -28,18 +28,11 @@ bool InWindow(const DisparityWindow& window, double x, double y, double disparit
   return disparity > window.min.At(x, y) && disparity < window.max.At(x, y);
 }
 
-// The epipolar and disparity constraints for one pair, by the chosen rule.
-bool MeetsConstraints(const SegmentSummary& s, const SegmentSummary& t,
-                      const MatchOptions& options) {
+// The row-overlap rule's epipolar and disparity constraints for one pair (the end-point rule's
+// are EndPointTest's).
+bool MeetsRowOverlap(const SegmentSummary& s, const SegmentSummary& t,
+                     const MatchOptions& options) {
   const DisparityWindow& window = options.disparity;
-  if (options.epipolar == EpipolarRule::kEndPoints) {
-    const double tolerance = options.epipolar_tolerance_px;
-    if (std::abs(s.y_first - t.y_first) > tolerance) return false;
-    if (std::abs(s.y_last - t.y_last) > tolerance) return false;
-    const double x_first = s.x_first, x_last = s.x_last;
-    return InWindow(window, x_first, s.y_first, x_first - t.x_first) &&
-           InWindow(window, x_last, s.y_last, x_last - t.x_last);
-  }
   const int lo = std::max(s.y_first, t.y_first);
   const int hi = std::min(s.y_last, t.y_last);
   const int shared = hi - lo + 1;
@@ -48,6 +41,35 @@ bool MeetsConstraints(const SegmentSummary& s, const SegmentSummary& t,
   return InWindow(window, x_lo, lo, x_lo - t.XAt(lo)) &&
          InWindow(window, x_hi, hi, x_hi - t.XAt(hi));
 }
+
+// The end-point rule for one left segment against many right ones: |delta y| of both end points
+// within the tolerance and both end points' disparities inside the window, which is computed
+// once for the left segment.
+class EndPointTest {
+ public:
+  EndPointTest(const SegmentSummary& s, const MatchOptions& options)
+      : s_(s),
+        tolerance_(options.epipolar_tolerance_px),
+        x_first_(s.x_first),
+        x_last_(s.x_last),
+        first_min_(options.disparity.min.At(x_first_, s.y_first)),
+        first_max_(options.disparity.max.At(x_first_, s.y_first)),
+        last_min_(options.disparity.min.At(x_last_, s.y_last)),
+        last_max_(options.disparity.max.At(x_last_, s.y_last)) {}
+
+  bool Meets(const SegmentSummary& t) const {
+    if (std::abs(s_.y_first - t.y_first) > tolerance_) return false;
+    if (std::abs(s_.y_last - t.y_last) > tolerance_) return false;
+    const double d_first = x_first_ - t.x_first;
+    if (!(d_first > first_min_ && d_first < first_max_)) return false;
+    const double d_last = x_last_ - t.x_last;
+    return d_last > last_min_ && d_last < last_max_;
+  }
+
+ private:
+  const SegmentSummary& s_;
+  double tolerance_, x_first_, x_last_, first_min_, first_max_, last_min_, last_max_;
+};
 
 // Extremes of an affine bound over the box [x0, x1] x [y0, y1].
 double LeastOver(const DisparityBound& b, double x0, double x1, double y0, double y1) {
@@ -364,14 +386,18 @@ CandidateSet Candidates(std::span<const SegmentSummary> left, std::span<const Se
   for (std::size_t i = 0; i < left.size(); ++i) {
     const SegmentSummary& s = left[i];
     found.clear();
-    auto test = [&](int j) {
-      ++set.counts.examined;  // pairs whose boxes can meet: tested against the constraints
-      if (MeetsConstraints(s, right[j], options)) found.push_back(j);
-    };
+    // Pairs tested against the constraints are counted as examined.
     if (options.epipolar == EpipolarRule::kEndPoints) {
-      first_rows.Visit(s, options, test);
+      const EndPointTest end_points(s, options);
+      first_rows.Visit(s, options, [&](int j) {
+        ++set.counts.examined;
+        if (end_points.Meets(right[j])) found.push_back(j);
+      });
     } else {
-      extents.Visit(s, options, test);
+      extents.Visit(s, options, [&](int j) {
+        ++set.counts.examined;
+        if (MeetsRowOverlap(s, right[j], options)) found.push_back(j);
+      });
     }
     // By right index: an insertion sort, as a left segment has a few candidates.
     for (std::size_t a = 1; a < found.size(); ++a) {
