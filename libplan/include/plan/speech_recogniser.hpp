@@ -106,7 +106,8 @@ class Recogniser {
   // A hand-written JSGF grammar (the test data's own): no class names, nothing unspeakable.
   stereo::Expected<void> SetJsgf(const std::string& jsgf);
 
-  // Streaming: Start(), Feed() each block of 16 kHz mono samples as it arrives, Finish().
+  // Streaming: Start(), Feed() each block of 16 kHz mono samples as it arrives, Finish(). With
+  // options.batch_cmn (the default) Feed() only buffers and Finish() decodes the whole recording.
   void Start();
   void Feed(std::span<const std::int16_t> samples);
   Utterance Finish();
