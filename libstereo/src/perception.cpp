@@ -46,6 +46,7 @@ std::size_t Perception::points() const {
 StripeExtractionOptions RidgeExtractionOptions() {
   StripeExtractionOptions options;
   options.noise_k = 4.0;
+  options.min_threshold_dn = 9.0;
   options.min_length = 20;
   return options;
 }

@@ -35,7 +35,8 @@ namespace stereo {
 MatchOptions PerceptionMatchOptions();
 
 // The extractor's options for ridges in an ambient image: a higher threshold (the table's
-// texture makes short ridges everywhere) and longer segments than for stripes.
+// texture makes short ridges everywhere: 9,000 peaks an image at 4 sigma, 5,400 at 9 DN; a
+// straw stands 40 to 60 DN above the table) and longer segments than for stripes.
 StripeExtractionOptions RidgeExtractionOptions();
 
 struct PerceptionOptions {
