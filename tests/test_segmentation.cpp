@@ -98,7 +98,7 @@ TEST(Segmentation, PointsStrungAcrossADepthJumpDoNotJoinTwoObjects) {
   EXPECT_EQ(joined->jump_points, 0);
 }
 
-TEST(Segmentation, ASmallClusterIsAnObjectWhenItIsWide) {
+TEST(Segmentation, ABlobNeedsTwoStripesAndASmallOneMustBeWide) {
   // 30 points on two stripes 2.5 cm apart (a small ball far away) make a blob; 30 points on one
   // stripe, a line on the table, do not; neither would at min_points alone (40).
   auto stripe = [](double y, int n) {
@@ -113,6 +113,16 @@ TEST(Segmentation, ASmallClusterIsAnObjectWhenItIsWide) {
   ASSERT_TRUE(wide.has_value() && line.has_value());
   EXPECT_EQ(wide->blobs.size(), 1u);
   EXPECT_TRUE(line->blobs.empty());
+  // 60 points of one stripe strung through the air (a wrong pair) are no blob either, unless one
+  // polyline is allowed to make one.
+  const std::vector<stereo::StripePolyline> strung = {stripe(0.0, 60)};
+  stereo::SegmentationOptions one_polyline;
+  one_polyline.min_polylines = 1;
+  const auto air = stereo::SegmentObjects(strung, {});
+  const auto allowed = stereo::SegmentObjects(strung, one_polyline);
+  ASSERT_TRUE(air.has_value() && allowed.has_value());
+  EXPECT_TRUE(air->blobs.empty());
+  EXPECT_EQ(allowed->blobs.size(), 1u);
   stereo::SegmentationOptions strict;
   strict.min_points_wide = 40;
   const auto none = stereo::SegmentObjects(two, strict);

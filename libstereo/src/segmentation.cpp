@@ -317,6 +317,7 @@ Expected<void> SegmentationOptions::Validate() const {
   }
   if (min_points < 1) return Unexpected("min_points must be at least 1");
   if (min_points_wide < 1) return Unexpected("min_points_wide must be at least 1");
+  if (min_polylines < 1) return Unexpected("min_polylines must be at least 1");
   if (!(min_width_m >= 0.0 && min_width_m < 1.0))
     return Unexpected("min_width_m must be in [0, 1) metres");
   if (!(max_row_step_m >= 0.0 && max_row_step_m < 1.0))
@@ -365,6 +366,7 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   // The points above the table, with the polyline neighbour each may be joined to.
   std::vector<Eigen::Vector3d> points;
   std::vector<int> input_index;  // position in the flat input order
+  std::vector<int> polyline_of;  // the polyline it comes from
   std::vector<int> previous;     // index in `points` of the previous point of the same polyline
   std::size_t total = 0;
   for (const StripePolyline& polyline : polylines) total += polyline.points.size();
@@ -401,6 +403,7 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
       }
       points.push_back(p);
       input_index.push_back(here);
+      polyline_of.push_back(static_cast<int>(&polyline - polylines.data()));
       previous.push_back(last);
       last = static_cast<int>(points.size()) - 1;
     }
@@ -419,6 +422,12 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   for (int c = 0; c < n; ++c) {
     const std::span<const int> members(member.data() + first[c],
                                        static_cast<std::size_t>(first[c + 1] - first[c]));
+    // Members of one polyline are consecutive: count the changes of polyline.
+    int from = 1;
+    for (std::size_t k = 1; k < members.size() && from < options.min_polylines; ++k) {
+      from += polyline_of[members[k]] != polyline_of[members[k - 1]] ? 1 : 0;
+    }
+    if (from < options.min_polylines) continue;
     if (static_cast<int>(members.size()) >= options.min_points) {
       kept.push_back(members);
     } else if (static_cast<int>(members.size()) >= options.min_points_wide) {

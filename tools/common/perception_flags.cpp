@@ -61,6 +61,9 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
   app.add_option("--min-points-wide", o.segmentation.min_points_wide,
                  "smallest blob at least --min-width across both ways, points")
       ->capture_default_str();
+  app.add_option("--min-polylines", o.segmentation.min_polylines,
+                 "a blob's points come from at least this many stripes")
+      ->capture_default_str();
   app.add_option("--min-width", o.segmentation.min_width_m, "see --min-points-wide, metres")
       ->capture_default_str();
   app.add_option("--max-row-step", o.segmentation.max_row_step_m,

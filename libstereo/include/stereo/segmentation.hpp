@@ -50,6 +50,10 @@ struct SegmentationOptions {
   // pieces of one, make a line on the table, as do most stray pairs.
   int min_points_wide = 25;
   double min_width_m = 0.02;
+  // A blob's points come from at least this many polylines: the points of one stripe alone are
+  // a wrong pair strung through the air, or a piece of an object the other stripes make a blob of
+  // (on the tuning set, 2 drops 4 spurious blobs and 4 splits, and loses 2 objects).
+  int min_polylines = 2;
   // A point farther than this from its polyline's points on both neighbouring rows (or on the
   // one there is) is dropped before clustering. Where a stripe runs over a depth edge without a
   // break in the image, the rows at the edge triangulate to points strung across the gap, 1 cm
