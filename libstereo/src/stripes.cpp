@@ -175,8 +175,14 @@ class Finisher {
   Finisher(int min_length, int smooth_rows, float strong)
       : min_length_(min_length), smooth_rows_(smooth_rows), strong_(strong) {}
 
+  // Whether a segment is kept: long enough, with a strong enough peak. Most that end are short
+  // chains of noise peaks, so callers ask this first, inline.
+  bool Keeps(const Slot& slot) const {
+    return slot.length >= min_length_ && !(slot.max_peak < strong_);
+  }
+
+  // Copies out a segment that Keeps.
   void Finish(const Slot& slot, int last_y, const RowRecord* records) {
-    if (slot.length < min_length_ || slot.max_peak < strong_) return;
     const int n = slot.length;
     StripeSegment segment;
     segment.y_first = last_y - n + 1;
@@ -424,7 +430,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     // Ended segments are finished in the order they ended; their slots serve the next rows.
     for (std::size_t k = 0; k < ended_count; ++k) {
       const ActiveEntry& e = ended[k];
-      finisher.Finish(slots[e.slot], e.last_y, records.data());
+      if (finisher.Keeps(slots[e.slot])) finisher.Finish(slots[e.slot], e.last_y, records.data());
       free_slots.data()[free_count++] = e.slot;
     }
     next.data()[out] = next.data()[out + 1] = {kFar, 0, 0};
@@ -432,7 +438,8 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     active_count = out;
   }
   for (std::size_t j = 0; j < active_count; ++j) {
-    finisher.Finish(slots[active[j].slot], active[j].last_y, records.data());
+    const Slot& slot = slots[active[j].slot];
+    if (finisher.Keeps(slot)) finisher.Finish(slot, active[j].last_y, records.data());
   }
 
   std::vector<StripeSegment>& done = finisher.done();
