@@ -26,6 +26,7 @@ hmi_add_test(test_synth SOURCES test_synth.cpp
   LIBS synth::synth stereo::stereo opencv_calib3d opencv_imgproc)
 hmi_add_test(test_camera SOURCES test_camera.cpp LIBS stereo::stereo)
 hmi_add_test(test_file_io SOURCES test_file_io.cpp LIBS stereo::stereo)
+hmi_add_test(test_speed_equivalence SOURCES test_speed_equivalence.cpp LIBS stereo::stereo)
 
 # End-to-end runs of the tools.
 hmi_add_test(test_tools SOURCES test_tools.cpp

@@ -122,10 +122,10 @@ TEST(Perception, EveryMatcherAndThePaperAsWrittenAreScored) {
 
 TEST(Perception, BlobsAreTheObjects) {
   // Over the 20 scenes (pipeline defaults): objects found whole, spurious blobs, height and
-  // box/book yaw errors of whole objects. Floors where it stands now, short of issue 3's goals
-  // (every object whole in 95 % of scenes, box yaw within 3 degrees: the median is 4.2 degrees on
-  // these seeds, 1.4 on the 100-scene set): about half the straws (5 to 8 mm thick, within the
-  // table band) are too faint to tell from the table's noise, and a few cups and boxes split.
+  // box/book yaw errors of whole objects. Floors just under where it stands now (100 of 109
+  // objects, 15 of 20 scenes, 3 spurious), short of issue 3's goal of every object whole in 95 %
+  // of scenes: some straws (5 to 8 mm thick, within the table band) are crossed by too few
+  // stripes to tell from the table's noise, and a few small balls and mugs are missed or split.
   const auto& b = Defaults().score.blobs;
   std::printf(
       "blobs: %d of %d objects whole (%d missed, %d split, %d merged), %d spurious, %d of %d "
@@ -133,9 +133,9 @@ TEST(Perception, BlobsAreTheObjects) {
       b.whole, b.objects, b.missed, b.split, b.merged, b.spurious, b.scenes_whole, b.scenes,
       1000 * stereo::Median(b.centroid_error_m), 1000 * stereo::Median(b.height_error_m),
       stereo::Median(b.yaw_error_deg));
-  EXPECT_GE(b.whole, b.objects * 84 / 100);
-  EXPECT_GE(b.scenes_whole, 10);
-  EXPECT_LE(b.spurious, 10);
+  EXPECT_GE(b.whole, b.objects * 90 / 100);
+  EXPECT_GE(b.scenes_whole, 14);
+  EXPECT_LE(b.spurious, 5);
   EXPECT_LE(stereo::Median(b.height_error_m), 0.005);
   EXPECT_LE(stereo::Median(b.yaw_error_deg), 6.0);
 }

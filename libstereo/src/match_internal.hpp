@@ -55,10 +55,12 @@ std::vector<SegmentPair> AssignByComponents(std::span<const SegmentPair> candida
 // Uniqueness::kRow: the row ranges each left and each right segment has given to pairs so far.
 // Rows lo..hi of a segment are free when no earlier range overlaps them by more than
 // kRowsSharedAtJoin rows or a quarter of lo..hi: two pieces of one broken stripe may share the
-// row where they meet (linking leaves the gap row to both). The ranges of all segments live in
-// one list, each segment's linked from its latest, so that taking pairs allocates nothing per
-// segment.
-inline constexpr int kRowsSharedAtJoin = 2;
+// rows where they meet (linking leaves the gap row to both, and where a stripe breaks at an
+// object's foot in one image and not in the other, the two pieces overlap by a few rows: 6 keeps
+// those pairs; with 2, pair recall on the held-out scenes was 0.973 against 0.984, and a stripe
+// missing on an object split it). The ranges of all segments live in one list, each segment's
+// linked from its latest, so that taking pairs allocates nothing per segment.
+inline constexpr int kRowsSharedAtJoin = 6;
 class RowLedger {
  public:
   RowLedger(std::size_t left_segments, std::size_t right_segments);
