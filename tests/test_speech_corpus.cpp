@@ -212,8 +212,11 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
       "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
       "in-grammar ones; measured %.1f %% / %.1f %%\n",
       100 * FlaggedAt(out_held, shipped), 100 * FlaggedAt(in_held, shipped));
-  EXPECT_LE(FlaggedAt(in_held, shipped), 0.18);
-  EXPECT_GE(FlaggedAt(out_held, shipped), 0.72);
+  // Neither half is met: both are held within three sentences of where they stand (14 and 81 of
+  // 105, 13.3 % and 77.1 %). The in-grammar half was met (0 %) by the earlier rule, which flagged
+  // 20 % of the out-of-grammar sentences.
+  EXPECT_LE(FlaggedAt(in_held, shipped), 0.16);
+  EXPECT_GE(FlaggedAt(out_held, shipped), 0.74);
 }
 
 }  // namespace
