@@ -26,9 +26,9 @@ build/release/tools/stripe-synth --out "$out/random-1" --seed 1 --overwrite
 build/release/tools/scene-view "$out/random-1" --png "$out/random-1.png"
 echo "demo: pictures in $out/put-that-there.png, $out/put-that-there-match.png and $out/random-1.png"
 echo "== the full run: \"put that there\" (espeak-ng speech) on the simulated arm"
-# Words 80 ms apart (-g 8), as one speaks a command to a machine; run together, this recogniser
-# hears espeak-ng's "put that there" as "put that can there" (docs/hmi-run.md).
-espeak-ng -v en-us -g 8 -w "$out/put-that-there.wav" "put that there"
+# espeak-ng's US voice at its own pace (with 80 ms pauses between the words, -g 8, this
+# recogniser hears "put that spoon there": docs/hmi-run.md).
+espeak-ng -v en-us -w "$out/put-that-there.wav" "put that there"
 build/release/tools/hmi-run --scene datasets/samples/put-that-there --wav "$out/put-that-there.wav" \
   --arm sim --json "$out/put-that-there-run.json" --report "$out/put-that-there-report" </dev/null
 echo "demo: the run's report: $(pwd)/$out/put-that-there-report/index.html"
