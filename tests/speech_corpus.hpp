@@ -11,16 +11,32 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "plan/knowledge.hpp"
 #include "plan/speech_audio.hpp"
+#include "plan/speech_grammar.hpp"
 #include "plan/speech_recogniser.hpp"
 
 namespace plan::testing {
+
+// A recogniser made with OPTIONS, on the bundled knowledge base's command grammar; null (after
+// a test failure) when either cannot be made.
+inline std::unique_ptr<plan::Recogniser> BundledCommandRecogniser(
+    const plan::RecogniserOptions& options) {
+  auto r = plan::Recogniser::Create(options);
+  EXPECT_TRUE(r) << r.error().message;
+  auto kb = plan::LoadKnowledgeBase(HMI_SOURCE_DIR "/libplan/kb");
+  EXPECT_TRUE(kb);
+  if (!r || !kb) return nullptr;
+  EXPECT_TRUE((*r)->SetGrammar(plan::BuildCommandGrammar(*kb, nullptr, {}, (*r)->Dictionary())));
+  return std::move(*r);
+}
 
 struct Voice {
   std::string engine;  // "flite" | "espeak-ng"

@@ -43,13 +43,7 @@ class SpeechCorpus : public ::testing::Test {
   static std::unique_ptr<plan::Recogniser> SessionRecogniser() {
     plan::RecogniserOptions session = recogniser_->Options();
     session.reset_cepstral_mean = false;
-    auto r = plan::Recogniser::Create(session);
-    EXPECT_TRUE(r) << r.error().message;
-    auto kb = plan::LoadKnowledgeBase(HMI_SOURCE_DIR "/libplan/kb");
-    EXPECT_TRUE(kb);
-    if (!r || !kb) return nullptr;
-    EXPECT_TRUE((*r)->SetGrammar(plan::BuildCommandGrammar(*kb, nullptr, {}, (*r)->Dictionary())));
-    return std::move(*r);
+    return plan::testing::BundledCommandRecogniser(session);
   }
 
   // Every sentence of SENTENCES spoken by VOICE, clean, decoded.

@@ -97,13 +97,7 @@ std::unique_ptr<plan::Recogniser> CommandRecogniser(const fs::path& mllr_matrix,
   options.acoustic_model = model;
   options.phone_loop = false;  // sentence accuracy only: the grammar search's answer
   options.mllr_matrix = mllr_matrix;
-  auto r = plan::Recogniser::Create(options);
-  EXPECT_TRUE(r) << r.error().message;
-  auto kb = plan::LoadKnowledgeBase(HMI_SOURCE_DIR "/libplan/kb");
-  EXPECT_TRUE(kb);
-  if (!r || !kb) return nullptr;
-  EXPECT_TRUE((*r)->SetGrammar(plan::BuildCommandGrammar(*kb, nullptr, {}, (*r)->Dictionary())));
-  return std::move(*r);
+  return plan::testing::BundledCommandRecogniser(options);
 }
 
 Score Measure(plan::Recogniser& recogniser, const std::vector<std::vector<std::int16_t>>& said,

@@ -181,8 +181,7 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
 }
 
 Expected<Perception> Perceive(const Scene& scene, const PerceptionOptions& options) {
-  if (auto v = options.Validate(); !v) return v.error();
-  auto stripes = ExtractScene(scene, options);
+  auto stripes = ExtractScene(scene, options);  // validates the options first
   if (!stripes) return stripes.error();
   return RecoverScene(scene, *stripes, options);
 }

@@ -152,8 +152,6 @@ std::vector<int> AlongBestLine(const std::vector<Eigen::Vector3d>& raised,
   return along;
 }
 
-}  // namespace
-
 // A thin object's blob from its members (indices into `points`): the footprint rectangle's
 // centre would follow the few extreme points across a thin object; its axis through the points'
 // mean (the least-squares line), from end to end, is steadier: the centroid is the middle of
@@ -213,6 +211,8 @@ class BlobClearance {
   double r_;
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // each hull's corners
 };
+
+}  // namespace
 
 void FindThinObjects(std::span<const StripePolyline> polylines, const SegmentationOptions& options,
                      Segmentation& out) {
