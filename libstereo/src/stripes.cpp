@@ -86,15 +86,6 @@ struct RowRecord {
   int previous;  // record of the row above, -1 at the first row
 };
 
-// A segment under construction. The active list (sorted by x) holds each one's last x and last
-// row beside its slot number, so that the walk over a row moves three numbers per segment; the
-// slot, reused once its segment ends, holds the rest.
-struct Slot {
-  int last_record;
-  int length;
-  float max_peak;
-};
-
 // A growable buffer of trivially copyable elements that is never zero-filled: the extractor
 // writes every element before it reads it.
 template <typename T>
@@ -122,25 +113,18 @@ class Buffer {
 // its x (see the header).
 class Finisher {
  public:
-  Finisher(int min_length, int smooth_rows, float strong)
-      : min_length_(min_length), smooth_rows_(smooth_rows), strong_(strong) {}
+  explicit Finisher(int smooth_rows) : smooth_rows_(smooth_rows) {}
 
-  // Whether a segment is kept: long enough, with a strong enough peak. Most that end are short
-  // chains of noise peaks, so callers ask this first, inline.
-  bool Keeps(const Slot& slot) const {
-    return slot.length >= min_length_ && !(slot.max_peak < strong_);
-  }
-
-  // Copies out a segment that Keeps.
-  void Finish(const Slot& slot, int last_y, const RowRecord* records) {
-    const int n = slot.length;
+  // Copies out a segment of rows first_y .. last_y whose last row is `last_record`.
+  void Finish(int first_y, int last_y, int last_record, const RowRecord* records) {
+    const int n = last_y - first_y + 1;
     StripeSegment segment;
-    segment.y_first = last_y - n + 1;
+    segment.y_first = first_y;
     segment.x.resize(n);
     segment.peak.resize(n);
     float* x = segment.x.data();
     float* peak = segment.peak.data();
-    for (int i = n - 1, record = slot.last_record; i >= 0; --i) {
+    for (int i = n - 1, record = last_record; i >= 0; --i) {
       const RowRecord& r = records[record];
       x[i] = r.x;
       peak[i] = r.peak;
@@ -154,8 +138,9 @@ class Finisher {
       // overwritten in place.
       prefix_.resize(static_cast<std::size_t>(n) + 1);
       double* sum = prefix_.data();
-      sum[0] = 0.0;
-      for (int i = 0; i < n; ++i) sum[i + 1] = sum[i] + x[i];
+      double running = 0.0;
+      sum[0] = running;
+      for (int i = 0; i < n; ++i) sum[i + 1] = running += x[i];
       const int k = smooth_rows_;
       auto mean = [sum](int i, int half) {
         return static_cast<float>((sum[i + half + 1] - sum[i - half]) / (2 * half + 1));
@@ -175,18 +160,19 @@ class Finisher {
   std::vector<StripeSegment>& done() { return done_; }
 
  private:
-  int min_length_;
   int smooth_rows_;
-  float strong_;
   std::vector<double> prefix_;
   std::vector<StripeSegment> done_;
 };
 
-// An active segment: its last x and last row, and its slot.
+// A segment under construction, in the active list (sorted by x): its last x and row, first row,
+// last record and strongest peak, so that the walk over a row touches nothing else.
 struct ActiveEntry {
   float x;
   int last_y;
-  int slot;
+  int first_y;
+  int last_record;
+  float max_peak;
 };
 
 // What one row's walk reads and writes (see ExtractStripes).
@@ -198,38 +184,39 @@ struct RowWalk {
   std::size_t active_count;
   ActiveEntry* next;  // the next active list
   RowRecord* rec;
-  Slot* slot;
-  const int* free_slot;
-  ActiveEntry* ended;  // segments that end here (room for active_count), finished by the caller
+  ActiveEntry* ended;  // kept segments that end here (room for active_count), for the caller
   float step;
   int max_gap;
+  int min_length;
+  float strong;
 };
 
 // One walk over the row's peaks and the active segments, both sorted by x: a peak continues
 // the segment within max_step_px unless the next peak is nearer to that segment, or the next
-// segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then end. The
-// next active list comes out sorted by x, as both walks are; returns its length, and the number
-// of segments ended in `ended_count`. A function of its own (not inlined into ExtractStripes),
-// calling none, so that its loop keeps its state in registers.
+// segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then end; of
+// those, the ones long and strong enough to keep go to `ended` (most that end are short chains
+// of noise peaks). Hysteresis, as in Canny's edge linking: a segment grows through peaks above
+// the threshold but is kept only if one of them reaches strong_factor times it. The next active
+// list comes out sorted by x, as both walks are; returns its length, and the number of segments
+// kept in `ended_count`. A function of its own (not inlined into ExtractStripes), calling none,
+// so that its loop keeps its state in registers.
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((noinline))
 #endif
 std::size_t
-LinkRow(const RowWalk& walk, std::size_t& record_count, std::size_t& slot_count,
-        std::size_t& free_count, std::size_t& ended_count) {
-  const int y = walk.y, max_gap = walk.max_gap;
-  const float step = walk.step;
+LinkRow(const RowWalk& walk, std::size_t& record_count, std::size_t& ended_count) {
+  const int y = walk.y, max_gap = walk.max_gap, min_length = walk.min_length;
+  const float step = walk.step, strong = walk.strong;
   const ActiveEntry* a = walk.active;
   const ActiveEntry* const a_end = a + walk.active_count;
   ActiveEntry* out = walk.next;
   RowRecord* rec = walk.rec;
-  Slot* slot = walk.slot;
   ActiveEntry* ended = walk.ended;
   std::size_t rc = record_count;
   auto pass_over = [&](const ActiveEntry& e) {
     if (y - e.last_y <= max_gap) {
       *out++ = e;
-    } else {
+    } else if (e.last_y - e.first_y >= min_length - 1 && !(e.max_peak < strong)) {
       *ended++ = e;
     }
   };
@@ -242,34 +229,27 @@ LinkRow(const RowWalk& walk, std::size_t& record_count, std::size_t& slot_count,
     for (float d_next; (d_next = std::abs(a[1].x - px)) < distance; distance = d_next) {
       pass_over(*a++);
     }
-    int id;
     // Segment a is within reach, and the next peak is not nearer to it.
     if (distance <= step && !(std::abs(peak[1].x - a->x) < distance)) {
       // Continue segment a, filling a gap by linear interpolation.
-      id = a->slot;
-      Slot& s = slot[id];
-      const int last_y = a->last_y;
-      if (last_y + 1 < y) [[unlikely]] {
-        const float last_x = a->x;
+      const ActiveEntry& e = *a++;
+      int previous = e.last_record;
+      if (e.last_y + 1 < y) [[unlikely]] {
+        const float last_x = e.x;
+        const int last_y = e.last_y;
         for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
           const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
-          rec[rc] = {last_x + t * (px - last_x), 0.0f, s.last_record};
-          s.last_record = static_cast<int>(rc++);
-          ++s.length;
+          rec[rc] = {last_x + t * (px - last_x), 0.0f, previous};
+          previous = static_cast<int>(rc++);
         }
       }
-      ++a;
-      rec[rc] = {px, height_dn, s.last_record};
-      s.last_record = static_cast<int>(rc++);
-      ++s.length;
-      s.max_peak = std::max(s.max_peak, height_dn);
+      rec[rc] = {px, height_dn, previous};
+      *out++ = {px, y, e.first_y, static_cast<int>(rc++), std::max(e.max_peak, height_dn)};
     } else {
       // A new segment (also a peak whose segment goes to a nearer peak).
-      id = free_count > 0 ? walk.free_slot[--free_count] : static_cast<int>(slot_count++);
       rec[rc] = {px, height_dn, -1};
-      slot[id] = {static_cast<int>(rc++), 1, height_dn};
+      *out++ = {px, y, y, static_cast<int>(rc++), height_dn};
     }
-    *out++ = {px, y, id};
   }
   while (a != a_end) pass_over(*a++);
   record_count = rc;
@@ -339,22 +319,15 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   Buffer<RowRecord> records(static_cast<std::size_t>(width) * height / 16 + 1);
   std::size_t record_count = 0;
   // Active segments: those of the previous rows (at most all of max_gap_rows + 1 rows' peaks),
-  // sorted by x: their last x (in an array that ends in two +infinity sentinels, so that the
-  // walk below needs no bounds checks), last row and slot.
+  // sorted by x, in an array that ends in two +infinity sentinels, so that the walk below needs
+  // no bounds checks.
   constexpr float kFar = std::numeric_limits<float>::infinity();
+  constexpr ActiveEntry kSentinel = {kFar, 0, 0, 0, 0.0f};
   Buffer<ActiveEntry> active(peaks.size() + 2), next(peaks.size() + 2), ended(peaks.size());
-  active.data()[0] = active.data()[1] = {kFar, 0, 0};
+  active.data()[0] = active.data()[1] = kSentinel;
   std::size_t active_count = 0;
-  // Slots in use or free (those of ended segments, taken again first).
-  Buffer<Slot> slots(peaks.size());
-  Buffer<int> free_slots(peaks.size());
-  std::size_t slot_count = 0, free_count = 0;
-
-  // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
-  // but is kept only if one of them reaches strong_factor times it; chains of noise peaks
-  // rarely do.
-  Finisher finisher(options.min_length, options.smooth_rows,
-                    static_cast<float>(options.strong_factor * result.threshold_dn));
+  Finisher finisher(options.smooth_rows);
+  const auto strong = static_cast<float>(options.strong_factor * result.threshold_dn);
 
   const auto step = static_cast<float>(options.max_step_px);
   const int max_gap = options.max_gap_rows;
@@ -370,28 +343,27 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     const std::size_t n = static_cast<std::size_t>(peak_count);
     peaks[n] = {kFar, 0.0f};
     records.Reserve(record_count + records_per_peak * n, record_count);
-    slots.Reserve(slot_count + n, slot_count);
-    free_slots.Reserve(slot_count + n, free_count);
     next.Reserve(active_count + n + 2, 0);
     ended.Reserve(active_count, 0);
     std::size_t ended_count = 0;
     const std::size_t out =
         LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(), records.data(),
-                 slots.data(), free_slots.data(), ended.data(), step, max_gap},
-                record_count, slot_count, free_count, ended_count);
-    // Ended segments are finished in the order they ended; their slots serve the next rows.
+                 ended.data(), step, max_gap, options.min_length, strong},
+                record_count, ended_count);
+    // Kept segments are finished in the order they ended.
     for (std::size_t k = 0; k < ended_count; ++k) {
       const ActiveEntry& e = ended[k];
-      if (finisher.Keeps(slots[e.slot])) finisher.Finish(slots[e.slot], e.last_y, records.data());
-      free_slots.data()[free_count++] = e.slot;
+      finisher.Finish(e.first_y, e.last_y, e.last_record, records.data());
     }
-    next.data()[out] = next.data()[out + 1] = {kFar, 0, 0};
+    next.data()[out] = next.data()[out + 1] = kSentinel;
     std::swap(active, next);
     active_count = out;
   }
   for (std::size_t j = 0; j < active_count; ++j) {
-    const Slot& slot = slots[active[j].slot];
-    if (finisher.Keeps(slot)) finisher.Finish(slot, active[j].last_y, records.data());
+    const ActiveEntry& e = active[j];
+    if (e.last_y - e.first_y >= options.min_length - 1 && !(e.max_peak < strong)) {
+      finisher.Finish(e.first_y, e.last_y, e.last_record, records.data());
+    }
   }
 
   std::vector<StripeSegment>& done = finisher.done();
