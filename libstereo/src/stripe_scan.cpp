@@ -1,8 +1,6 @@
 #include "stripe_scan.hpp"
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <opencv2/core/hal/intrin.hpp>
 
 namespace stereo::stripe_scan {
@@ -46,43 +44,6 @@ int ScanRowPortable(const std::uint8_t* stripes, const std::uint8_t* ambient, in
   }
 #endif
   return ScanScalar(d, x, hi, radius, threshold, xs, count);
-}
-
-const float* LogTable() {
-  static const std::array<float, 256> table = [] {
-    std::array<float, 256> t{};
-    for (int v = 0; v < 256; ++v) t[v] = std::log(static_cast<float>(v) + 1.0f);
-    return t;
-  }();
-  return table.data();
-}
-
-float PlateauCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end) {
-  const float* ln = LogTable();
-  end = x0;
-  if (raw[x0] == 255) {  // saturated: the middle of the run of 255 in the stripe image
-    while (end + 1 < width && raw[end + 1] == 255) ++end;
-    return 0.5f * static_cast<float>(x0 + end);
-  }
-  while (end + 2 < width && d[end + 1] == d[x0]) ++end;  // a plateau: fit around its middle
-  const float a = ln[d[x0 - 1]], b = ln[d[x0]], c = ln[d[end + 1]];
-  const float curvature = a - 2.0f * b + c;
-  const float offset =
-      curvature < 0.0f ? std::clamp(0.5f * (a - c) / curvature, -0.5f, 0.5f) : 0.0f;
-  return 0.5f * static_cast<float>(x0 + end) + offset;
-}
-
-int PeakCentresPortable(const std::uint8_t* d, const std::uint8_t* raw, int width,
-                        const std::int32_t* xs, int candidates, Peak* peaks) {
-  int last_end = -1;
-  return ScalarCentres(d, raw, width, xs, 0, candidates, peaks, 0, last_end);
-}
-
-PeakCentresFunction SelectPeakCentres() {
-#if defined(HMI_STRIPE_SCAN_AVX2)
-  if (__builtin_cpu_supports("avx2")) return &PeakCentresAvx2;
-#endif
-  return &PeakCentresPortable;
 }
 
 SmallStepsFunction SelectSmallSteps() {

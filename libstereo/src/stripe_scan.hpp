@@ -4,7 +4,6 @@
 // chosen once at run time; both give the same candidates.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -27,60 +26,6 @@ int ScanRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int wi
 
 // The fastest version this CPU runs.
 ScanRowFunction SelectScanRow();
-
-// A stripe pixel: its sub-pixel centre and its height d (DN).
-struct Peak {
-  float x;
-  float height;
-};
-
-// ln(v + 1) for every 8-bit value: the Gaussian peak fit without calls to log().
-const float* LogTable();
-
-// The sub-pixel centre of a peak at x0 that is a plateau (d[x0 + 1] == d[x0]) or saturated (see
-// stereo/stripes.hpp for the model); `end` is set to the last pixel of the plateau or saturated
-// run.
-float PlateauCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end);
-
-// The sub-pixel centres of a row's candidate peaks (xs, increasing, from the row scan) into
-// `peaks` (room for candidates + 8: the vector version writes whole groups of eight); returns
-// how many. A candidate inside the previous peak's
-// plateau or saturated run is not a peak of its own. Both versions give the same peaks, bit for
-// bit.
-using PeakCentresFunction = int (*)(const std::uint8_t* d, const std::uint8_t* raw, int width,
-                                    const std::int32_t* xs, int candidates, Peak* peaks);
-int PeakCentresPortable(const std::uint8_t* d, const std::uint8_t* raw, int width,
-                        const std::int32_t* xs, int candidates, Peak* peaks);
-#if defined(HMI_STRIPE_SCAN_AVX2)
-int PeakCentresAvx2(const std::uint8_t* d, const std::uint8_t* raw, int width,
-                    const std::int32_t* xs, int candidates, Peak* peaks);
-#endif
-PeakCentresFunction SelectPeakCentres();
-
-// Candidates from..to-1 of xs, one at a time; `last_end` is the end of the previous peak's
-// plateau or run, updated.
-inline int ScalarCentres(const std::uint8_t* d, const std::uint8_t* raw, int width,
-                         const std::int32_t* xs, int from, int to, Peak* peaks, int count,
-                         int& last_end) {
-  const float* ln = LogTable();
-  for (int k = from; k < to; ++k) {
-    const int x = xs[k];
-    if (x <= last_end) continue;
-    const int c = d[x];
-    int end = x;
-    float centre;
-    if (raw[x] == 255 || d[x + 1] == c) [[unlikely]] {
-      centre = PlateauCentre(d, raw, width, x, end);
-    } else {
-      // d[x - 1] < c > d[x + 1], so the log-parabola's curvature is negative.
-      const float a = ln[d[x - 1]], b = ln[c], e = ln[d[x + 1]];
-      centre = static_cast<float>(x) + std::clamp(0.5f * (a - e) / (a - 2.0f * b + e), -0.5f, 0.5f);
-    }
-    last_end = end;
-    peaks[count++] = {centre, static_cast<float>(c)};
-  }
-  return count;
-}
 
 // The noise estimate's histogram of |e[x + 1] - e[x]| over rows 0, row_step, 2 row_step, ... of
 // the signed difference e = stripes - ambient (or stripes alone, `ambient` null; steps are bytes
@@ -109,9 +54,9 @@ inline int ScanScalar(const std::uint8_t* d, int from, int to, int radius, std::
   return count;
 }
 
-// Appends x + i for every set bit i of `bits` (up to 64: the sentinel bit 63 only stands in for
-// an empty mask); the first two without a branch on their count (most blocks of 16 or 32 pixels
-// hold zero, one or two stripe peaks). `xs` needs room for one entry more than it receives.
+// Appends x + i for every set bit i of `bits` (at most 32 bits); the first two without a branch
+// on their count (most blocks of 16 or 32 pixels hold zero, one or two stripe peaks). `xs` needs
+// room for one entry more than it receives.
 inline int AppendBits(std::uint64_t bits, int x, std::int32_t* xs, int count) {
   constexpr std::uint64_t kSentinel = std::uint64_t{1} << 63;
   xs[count] = x + __builtin_ctzll(bits | kSentinel);

@@ -16,7 +16,15 @@
 namespace stereo {
 namespace {
 
-using stripe_scan::Peak;
+// ln(v + 1) for every 8-bit value: the Gaussian peak fit without calls to log().
+const std::array<float, 256>& LogTable() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int v = 0; v < 256; ++v) t[v] = std::log(static_cast<float>(v) + 1.0f);
+    return t;
+  }();
+  return table;
+}
 
 // Robust noise sigma of d from every 8th row, measured on the signed difference stripes -
 // ambient (the clipped d would hide half the noise): for Gaussian noise the absolute difference
@@ -75,6 +83,60 @@ double NoiseSigma(const cv::Mat1b& stripes, const cv::Mat1b& ambient) {
     if (2 * seen >= count) return (v + 0.5) / (0.954 * std::sqrt(2.0));
   }
   return 0.0;
+}
+
+// The sub-pixel centre of a peak at x0 that is a plateau (d[x0 + 1] == d[x0]) or saturated (see
+// the header for the model); `end` is set to the last pixel of the plateau or saturated run. The
+// common peak, one pixel above both neighbours, is handled inline in PeakCentres.
+float PlateauCentre(const std::uint8_t* d, const std::uint8_t* raw, int width, int x0, int& end) {
+  const auto& ln = LogTable();
+  end = x0;
+  if (raw[x0] == 255) {  // saturated: the middle of the run of 255 in the stripe image
+    while (end + 1 < width && raw[end + 1] == 255) ++end;
+    return 0.5f * static_cast<float>(x0 + end);
+  }
+  while (end + 2 < width && d[end + 1] == d[x0]) ++end;  // a plateau: fit around its middle
+  const float a = ln[d[x0 - 1]], b = ln[d[x0]], c = ln[d[end + 1]];
+  const float curvature = a - 2.0f * b + c;
+  const float offset =
+      curvature < 0.0f ? std::clamp(0.5f * (a - c) / curvature, -0.5f, 0.5f) : 0.0f;
+  return 0.5f * static_cast<float>(x0 + end) + offset;
+}
+
+struct Peak {
+  float x;
+  float height;
+};
+
+// The sub-pixel centres of a row's candidate peaks (xs, increasing; see stripe_scan.hpp) into
+// `peaks`; returns how many. A candidate inside the previous peak's plateau or saturated run is
+// not a peak of its own. Not inlined into ExtractStripes, so that its loop keeps its state in
+// registers.
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+int PeakCentres(const std::uint8_t* d, const std::uint8_t* raw, int width, const std::int32_t* xs,
+                int candidates, Peak* peaks) {
+  const auto& ln = LogTable();
+  int count = 0;
+  int last_end = -1;
+  for (int k = 0; k < candidates; ++k) {
+    const int x = xs[k];
+    if (x <= last_end) continue;
+    const int c = d[x];
+    int end = x;
+    float centre;
+    if (raw[x] == 255 || d[x + 1] == c) [[unlikely]] {
+      centre = PlateauCentre(d, raw, width, x, end);
+    } else {
+      // d[x - 1] < c > d[x + 1], so the log-parabola's curvature is negative.
+      const float a = ln[d[x - 1]], b = ln[c], e = ln[d[x + 1]];
+      centre = static_cast<float>(x) + std::clamp(0.5f * (a - e) / (a - 2.0f * b + e), -0.5f, 0.5f);
+    }
+    last_end = end;
+    peaks[count++] = {centre, static_cast<float>(c)};
+  }
+  return count;
 }
 
 // Rows of segments under construction live in one arena, each row linking back to the one
@@ -310,10 +372,8 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   std::vector<std::uint8_t> d(width);
   std::vector<std::int32_t> candidates(width + 2);
   const stripe_scan::ScanRowFunction scan_row = stripe_scan::SelectScanRow();
-  const stripe_scan::PeakCentresFunction peak_centres = stripe_scan::SelectPeakCentres();
-  // Room for a row's peaks (no two candidates are neighbours), a sentinel and PeakCentres'
-  // last group of eight.
-  std::vector<Peak> peaks(width / 2 + 10);
+  // Room for a row's peaks and one sentinel.
+  std::vector<Peak> peaks(width / 2 + 2);
   // Every record is a peak or a filled gap row: at most (max_gap_rows + 1) per peak.
   const std::size_t records_per_peak = static_cast<std::size_t>(options.max_gap_rows) + 1;
   Buffer<RowRecord> records(static_cast<std::size_t>(width) * height / 16 + 1);
@@ -336,7 +396,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
         scan_row(stripes[y], ambient.empty() ? nullptr : ambient[y], width,
                  options.prominence_radius, threshold, d.data(), candidates.data());
     const int peak_count =
-        peak_centres(d.data(), stripes[y], width, candidates.data(), candidate_count, peaks.data());
+        PeakCentres(d.data(), stripes[y], width, candidates.data(), candidate_count, peaks.data());
     result.peaks += peak_count;
 
     // Linking (LinkRow).
@@ -344,7 +404,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     peaks[n] = {kFar, 0.0f};
     records.Reserve(record_count + records_per_peak * n, record_count);
     next.Reserve(active_count + n + 2, 0);
-    ended.Reserve(active_count, 0);
+    ended.Reserve(active_count + 1, 0);
     std::size_t ended_count = 0;
     const std::size_t out =
         LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(), records.data(),
