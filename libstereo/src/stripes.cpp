@@ -139,13 +139,16 @@ int PeakCentres(const std::uint8_t* d, const std::uint8_t* raw, int width, const
   return count;
 }
 
-// Rows of segments under construction live in one arena, each row linking back to the one
-// above it, so that a short-lived chain of noise peaks costs no allocation; only segments that
-// are kept are copied out into a StripeSegment.
+// Rows of segments under construction live in chunks of kChunkRows rows from one pool, each
+// chunk linking back to its segment's chunk before it: a segment's rows lie together, so that
+// copying one out reads a few chunks instead of following a link per row, and a chunk is taken
+// again as soon as its segment has ended, so that the pool stays small (and in cache) while an
+// ambient image's noise starts and ends thousands of short chains.
+constexpr int kChunkRows = 16;
+
 struct RowRecord {
   float x;
   float peak;
-  int previous;  // record of the row above, -1 at the first row
 };
 
 // A growable buffer of trivially copyable elements that is never zero-filled: the extractor
@@ -171,14 +174,29 @@ class Buffer {
   std::size_t capacity_;
 };
 
-// Copies a finished segment out of the records, if it is long and strong enough, and smooths
-// its x (see the header).
+// The chunk pool (see kChunkRows): rows, each chunk's link to the one before it (-1 at a
+// segment's first), and the chunks free to take again.
+struct ChunkPool {
+  RowRecord* rows;
+  int* previous;
+  int* free;
+  std::size_t count;       // chunks ever taken
+  std::size_t free_count;  // of those, free again
+};
+
+// Gives back the chunks of a segment whose last chunk is `chunk`.
+void FreeChunks(ChunkPool& pool, int chunk) {
+  for (; chunk >= 0; chunk = pool.previous[chunk]) pool.free[pool.free_count++] = chunk;
+}
+
+// Copies a finished segment out of the chunks, and smooths its x (see the header).
 class Finisher {
  public:
   explicit Finisher(int smooth_rows) : smooth_rows_(smooth_rows) {}
 
-  // Copies out a segment of rows first_y .. last_y whose last row is `last_record`.
-  void Finish(int first_y, int last_y, int last_record, const RowRecord* records) {
+  // Copies out the segment of rows first_y .. last_y whose last chunk is `chunk`, and gives its
+  // chunks back.
+  void Finish(int first_y, int last_y, int chunk, ChunkPool& pool) {
     const int n = last_y - first_y + 1;
     StripeSegment segment;
     segment.y_first = first_y;
@@ -186,11 +204,15 @@ class Finisher {
     segment.peak.resize(n);
     float* x = segment.x.data();
     float* peak = segment.peak.data();
-    for (int i = n - 1, record = last_record; i >= 0; --i) {
-      const RowRecord& r = records[record];
-      x[i] = r.x;
-      peak[i] = r.peak;
-      record = r.previous;
+    for (int from = (n - 1) / kChunkRows * kChunkRows; from >= 0; from -= kChunkRows) {
+      const RowRecord* r = pool.rows + static_cast<std::size_t>(chunk) * kChunkRows;
+      const int rows = std::min(kChunkRows, n - from);
+      for (int i = 0; i < rows; ++i) {
+        x[from + i] = r[i].x;
+        peak[from + i] = r[i].peak;
+      }
+      pool.free[pool.free_count++] = chunk;
+      chunk = pool.previous[chunk];
     }
     // Stripes are smooth curves: a moving average over 2 * smooth_rows + 1 rows (shrinking at
     // the ends) cuts the per-row noise of the centres by about its square root.
@@ -228,12 +250,12 @@ class Finisher {
 };
 
 // A segment under construction, in the active list (sorted by x): its last x and row, first row,
-// last record and strongest peak, so that the walk over a row touches nothing else.
+// last chunk and strongest peak, so that the walk over a row touches nothing else.
 struct ActiveEntry {
   float x;
   int last_y;
   int first_y;
-  int last_record;
+  int chunk;
   float max_peak;
 };
 
@@ -244,41 +266,53 @@ struct RowWalk {
   std::size_t n;
   const ActiveEntry* active;  // by x, and two +infinity sentinels
   std::size_t active_count;
-  ActiveEntry* next;  // the next active list
-  RowRecord* rec;
-  ActiveEntry* ended;  // kept segments that end here (room for active_count), for the caller
+  ActiveEntry* next;   // the next active list
+  ActiveEntry* ended;  // segments that end here (room for active_count), for the caller
   float step;
   int max_gap;
-  int min_length;
-  float strong;
+  int min_length;  // a segment is kept when it is this long and its strongest peak ...
+  float strong;    // ... at least this (see ExtractStripes)
 };
 
 // One walk over the row's peaks and the active segments, both sorted by x: a peak continues
 // the segment within max_step_px unless the next peak is nearer to that segment, or the next
-// segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then end; of
-// those, the ones long and strong enough to keep go to `ended` (most that end are short chains
-// of noise peaks). Hysteresis, as in Canny's edge linking: a segment grows through peaks above
-// the threshold but is kept only if one of them reaches strong_factor times it. The next active
-// list comes out sorted by x, as both walks are; returns its length, and the number of segments
-// kept in `ended_count`. A function of its own (not inlined into ExtractStripes), calling none,
-// so that its loop keeps its state in registers.
+// segment nearer to the peak. Segments passed over survive a gap of max_gap_rows, then end. The
+// next active list comes out sorted by x, as both walks are; returns its length, and the number
+// of segments ended in `ended_count`. The pool needs room for two chunks a peak. A function of
+// its own (not inlined into ExtractStripes), so that its loop keeps its state in registers.
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((noinline))
 #endif
 std::size_t
-LinkRow(const RowWalk& walk, std::size_t& record_count, std::size_t& ended_count) {
+LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
   const int y = walk.y, max_gap = walk.max_gap, min_length = walk.min_length;
   const float step = walk.step, strong = walk.strong;
   const ActiveEntry* a = walk.active;
   const ActiveEntry* const a_end = a + walk.active_count;
   ActiveEntry* out = walk.next;
-  RowRecord* rec = walk.rec;
   ActiveEntry* ended = walk.ended;
-  std::size_t rc = record_count;
+  RowRecord* const rows = pool.rows;
+  int* const previous = pool.previous;
+  int* const free = pool.free;
+  std::size_t chunk_count = pool.count, free_count = pool.free_count;
+  auto new_chunk = [&](int before) {
+    const int id = free_count > 0 ? free[--free_count] : static_cast<int>(chunk_count++);
+    previous[id] = before;
+    return id;
+  };
+  // Row index i of a segment is record i % kChunkRows of its (i / kChunkRows)-th chunk.
+  auto record = [rows](int chunk, int i) {
+    return rows + static_cast<std::size_t>(chunk) * kChunkRows + (i & (kChunkRows - 1));
+  };
+  // A segment that ends and is not kept (most are short chains of noise peaks) gives its chunk
+  // back at once when it has one; the others are the caller's.
   auto pass_over = [&](const ActiveEntry& e) {
     if (y - e.last_y <= max_gap) {
       *out++ = e;
-    } else if (e.last_y - e.first_y >= min_length - 1 && !(e.max_peak < strong)) {
+    } else if (e.last_y - e.first_y < std::min(min_length - 1, kChunkRows) ||
+               (e.last_y - e.first_y < kChunkRows && e.max_peak < strong)) {
+      free[free_count++] = e.chunk;
+    } else {
       *ended++ = e;
     }
   };
@@ -295,26 +329,32 @@ LinkRow(const RowWalk& walk, std::size_t& record_count, std::size_t& ended_count
     if (distance <= step && !(std::abs(peak[1].x - a->x) < distance)) {
       // Continue segment a, filling a gap by linear interpolation.
       const ActiveEntry& e = *a++;
-      int previous = e.last_record;
+      int chunk = e.chunk;
       if (e.last_y + 1 < y) [[unlikely]] {
         const float last_x = e.x;
         const int last_y = e.last_y;
         for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
           const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
-          rec[rc] = {last_x + t * (px - last_x), 0.0f, previous};
-          previous = static_cast<int>(rc++);
+          const int i = gap_y - e.first_y;
+          if (i % kChunkRows == 0) chunk = new_chunk(chunk);
+          *record(chunk, i) = {last_x + t * (px - last_x), 0.0f};
         }
       }
-      rec[rc] = {px, height_dn, previous};
-      *out++ = {px, y, e.first_y, static_cast<int>(rc++), std::max(e.max_peak, height_dn)};
+      const int i = y - e.first_y;
+      if (i % kChunkRows == 0) [[unlikely]]
+        chunk = new_chunk(chunk);
+      *record(chunk, i) = {px, height_dn};
+      *out++ = {px, y, e.first_y, chunk, std::max(e.max_peak, height_dn)};
     } else {
       // A new segment (also a peak whose segment goes to a nearer peak).
-      rec[rc] = {px, height_dn, -1};
-      *out++ = {px, y, y, static_cast<int>(rc++), height_dn};
+      const int chunk = new_chunk(-1);
+      *record(chunk, 0) = {px, height_dn};
+      *out++ = {px, y, y, chunk, height_dn};
     }
   }
   while (a != a_end) pass_over(*a++);
-  record_count = rc;
+  pool.count = chunk_count;
+  pool.free_count = free_count;
   ended_count = static_cast<std::size_t>(ended - walk.ended);
   return static_cast<std::size_t>(out - walk.next);
 }
@@ -374,10 +414,12 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   const stripe_scan::ScanRowFunction scan_row = stripe_scan::SelectScanRow();
   // Room for a row's peaks and one sentinel.
   std::vector<Peak> peaks(width / 2 + 2);
-  // Every record is a peak or a filled gap row: at most (max_gap_rows + 1) per peak.
-  const std::size_t records_per_peak = static_cast<std::size_t>(options.max_gap_rows) + 1;
-  Buffer<RowRecord> records(static_cast<std::size_t>(width) * height / 16 + 1);
-  std::size_t record_count = 0;
+  // The chunk pool: a chunk is taken for a peak that starts a segment, and for every
+  // kChunkRows-th row of one, a filled gap's rows included (so at most two a peak).
+  const std::size_t initial_chunks = 4 * peaks.size();
+  Buffer<RowRecord> chunk_rows(initial_chunks * kChunkRows);
+  Buffer<int> chunk_previous(initial_chunks), free_chunks(initial_chunks);
+  ChunkPool pool{nullptr, nullptr, nullptr, 0, 0};
   // Active segments: those of the previous rows (at most all of max_gap_rows + 1 rows' peaks),
   // sorted by x, in an array that ends in two +infinity sentinels, so that the walk below needs
   // no bounds checks.
@@ -387,7 +429,13 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   active.data()[0] = active.data()[1] = kSentinel;
   std::size_t active_count = 0;
   Finisher finisher(options.smooth_rows);
+  // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
+  // but is kept only if it is long enough and one of them reaches strong_factor times it; chains
+  // of noise peaks rarely do.
   const auto strong = static_cast<float>(options.strong_factor * result.threshold_dn);
+  auto keeps = [&](const ActiveEntry& e) {
+    return e.last_y - e.first_y >= options.min_length - 1 && !(e.max_peak < strong);
+  };
 
   const auto step = static_cast<float>(options.max_step_px);
   const int max_gap = options.max_gap_rows;
@@ -402,18 +450,28 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     // Linking (LinkRow).
     const std::size_t n = static_cast<std::size_t>(peak_count);
     peaks[n] = {kFar, 0.0f};
-    records.Reserve(record_count + records_per_peak * n, record_count);
+    const std::size_t chunks_needed = pool.count + 2 * n;
+    chunk_rows.Reserve(chunks_needed * kChunkRows, pool.count * kChunkRows);
+    chunk_previous.Reserve(chunks_needed, pool.count);
+    free_chunks.Reserve(chunks_needed, pool.free_count);
+    pool.rows = chunk_rows.data();
+    pool.previous = chunk_previous.data();
+    pool.free = free_chunks.data();
     next.Reserve(active_count + n + 2, 0);
-    ended.Reserve(active_count + 1, 0);
+    ended.Reserve(active_count, 0);
     std::size_t ended_count = 0;
-    const std::size_t out =
-        LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(), records.data(),
-                 ended.data(), step, max_gap, options.min_length, strong},
-                record_count, ended_count);
-    // Kept segments are finished in the order they ended.
+    const std::size_t out = LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(),
+                                     ended.data(), step, max_gap, options.min_length, strong},
+                                    pool, ended_count);
+    // Ended segments are finished in the order they ended, if they are kept (see Keeps); their
+    // chunks serve the next rows.
     for (std::size_t k = 0; k < ended_count; ++k) {
       const ActiveEntry& e = ended[k];
-      finisher.Finish(e.first_y, e.last_y, e.last_record, records.data());
+      if (keeps(e)) {
+        finisher.Finish(e.first_y, e.last_y, e.chunk, pool);
+      } else {
+        FreeChunks(pool, e.chunk);
+      }
     }
     next.data()[out] = next.data()[out + 1] = kSentinel;
     std::swap(active, next);
@@ -421,9 +479,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   }
   for (std::size_t j = 0; j < active_count; ++j) {
     const ActiveEntry& e = active[j];
-    if (e.last_y - e.first_y >= options.min_length - 1 && !(e.max_peak < strong)) {
-      finisher.Finish(e.first_y, e.last_y, e.last_record, records.data());
-    }
+    if (keeps(e)) finisher.Finish(e.first_y, e.last_y, e.chunk, pool);
   }
 
   std::vector<StripeSegment>& done = finisher.done();
