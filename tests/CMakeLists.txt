@@ -66,6 +66,7 @@ hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::sy
 hmi_add_test(test_perception_input SOURCES test_perception_input.cpp
   LIBS stereo::stereo synth::synth opencv_imgproc)
 hmi_add_test(test_segmentation SOURCES test_segmentation.cpp LIBS stereo::stereo)
+hmi_add_test(test_cross_ridges SOURCES test_cross_ridges.cpp LIBS stereo::stereo)
 
 # Calibration (stereo::calib) and stereo-calib; OpenCV's sample images come from opencv-doc.
 set(HMI_OPENCV_SAMPLE_DIR /usr/share/doc/opencv-doc/examples/data)

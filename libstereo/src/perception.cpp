@@ -1,6 +1,8 @@
 #include "stereo/perception.hpp"
 
 #include <chrono>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace stereo {
 namespace {
@@ -27,6 +29,7 @@ Expected<void> PerceptionOptions::Validate() const {
   if (auto v = match.Validate(); !v) return v.error();
   if (auto v = segmentation.Validate(); !v) return v.error();
   if (auto v = ridges.Validate(); !v) return Error{"ridges: " + v.error().message};
+  if (auto v = cross_ridges.Validate(); !v) return v.error();
   if (!(max_height_m > 0.0 && max_height_m < 2.0)) {
     return Error{"max_height_m must be in (0, 2) metres, got " + std::to_string(max_height_m)};
   }
@@ -51,10 +54,49 @@ StripeExtractionOptions RidgeExtractionOptions() {
   return options;
 }
 
+Expected<StripeExtraction> ExtractCrossRidges(const cv::Mat& image,
+                                              const StripeExtractionOptions& options,
+                                              double min_contrast_dn) {
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+    return Error{"cross ridges need an 8-bit grey or colour image"};
+  }
+  cv::Mat grey = image, transposed;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  cv::transpose(grey, transposed);
+  auto found = ExtractStripes(transposed, cv::Mat(), options);
+  if (!found) return found.error();
+  // A line stands out on both sides; the edge of a bright face (a box's top against the table)
+  // only on one.
+  constexpr int kSide = 3;
+  std::vector<StripeSegment> kept;
+  for (StripeSegment& ridge : found->segments) {
+    double above_before = 0.0, above_after = 0.0;
+    int n = 0;
+    for (int column = ridge.y_first; column <= ridge.y_last(); ++column) {
+      const int row = static_cast<int>(std::lround(ridge.x_at(column)));
+      if (row - kSide < 0 || row + kSide >= grey.rows) continue;
+      const double centre = grey.at<std::uint8_t>(row, column);
+      above_before += centre - grey.at<std::uint8_t>(row - kSide, column);
+      above_after += centre - grey.at<std::uint8_t>(row + kSide, column);
+      ++n;
+    }
+    if (n > 0 && std::min(above_before, above_after) >= min_contrast_dn * n) {
+      ridge.id = static_cast<int>(kept.size());
+      kept.push_back(std::move(ridge));
+    }
+  }
+  found->segments = std::move(kept);
+  if (found->segments.empty() && found->empty_reason.empty()) {
+    found->empty_reason = "no ridge stands out on both sides";
+  }
+  return found;
+}
+
 namespace {
 
 Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions& options,
-                               const StripeExtractionOptions* ridges) {
+                               const StripeExtractionOptions* ridges,
+                               const CrossRidgeOptions* cross) {
   const auto t0 = std::chrono::steady_clock::now();
   if (auto v = ValidateCamera(scene.left, "cameras.left"); !v) return v.error();
   if (auto v = ValidateCamera(scene.right, "cameras.right"); !v) return v.error();
@@ -98,6 +140,11 @@ Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions
     if (!right_ridges) return Error{"right ambient: " + right_ridges.error().message};
     out.ridges_left = std::move(*left_ridges);
     out.ridges_right = std::move(*right_ridges);
+    if (cross) {
+      auto across = ExtractCrossRidges(left_ambient, *ridges, cross->min_contrast_dn);
+      if (!across) return Error{"left ambient, cross ridges: " + across.error().message};
+      out.cross_ridges_left = std::move(*across);
+    }
   }
   out.extraction_ms = MillisecondsSince(t0);
   return out;
@@ -106,12 +153,14 @@ Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions
 }  // namespace
 
 Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
-  return Extract(scene, options, nullptr);
+  return Extract(scene, options, nullptr, nullptr);
 }
 
 Expected<SceneStripes> ExtractScene(const Scene& scene, const PerceptionOptions& options) {
   if (auto v = options.Validate(); !v) return v.error();
-  return Extract(scene, options.stripes, options.find_ridges ? &options.ridges : nullptr);
+  return Extract(
+      scene, options.stripes, options.find_ridges ? &options.ridges : nullptr,
+      options.find_ridges && options.find_cross_ridges ? &options.cross_ridges : nullptr);
 }
 
 Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripes,
@@ -175,6 +224,10 @@ Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripe
         TriangulatePairs(stripes.ridges_left.segments, stripes.ridges_right.segments, ridge_pairs,
                          P_left, P_right, options.refine_triangulation);
     AddRidgeObjects(out.ridge_polylines, segmentation, out.segmentation);
+  }
+  if (options.find_ridges && options.find_cross_ridges) {
+    AddCrossRidgeObjects(stripes.cross_ridges_left.segments, stripes.left.segments, out.polylines,
+                         options.cross_ridges, segmentation, out.segmentation);
   }
   out.timing.segmentation_ms = MillisecondsSince(t3);
   return out;

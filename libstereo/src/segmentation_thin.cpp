@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "segmentation_internal.hpp"
 
@@ -212,6 +213,58 @@ class BlobClearance {
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // each hull's corners
 };
 
+// A thin object put together from pieces along one line: its members (indices into the points)
+// and the blob fitted to them (ThinBlob; id 0).
+struct LineObject {
+  std::vector<int> members;
+  Blob blob;
+};
+
+// Pieces of thin objects (indices into `points`), longest first; a piece whose points do not all
+// lie within thin_line_band_m of its own line is dropped, and a piece on an object's line (every
+// point within the band) whose span comes within 3 cm of the object's joins it.
+std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& points,
+                                       std::vector<std::vector<int>> pieces,
+                                       const SegmentationOptions& options) {
+  std::stable_sort(pieces.begin(), pieces.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  constexpr double kJoin = 0.03;
+  std::vector<LineObject> objects;
+  for (std::vector<int>& piece : pieces) {
+    const Blob line = ThinBlob(points, piece, 0, options.table_z);
+    const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
+    const Eigen::Vector2d normal(-axis.y(), axis.x());
+    bool straight = true;
+    for (const int i : piece) {
+      straight = straight && std::abs(normal.dot(points[i].head<2>() - line.centroid.head<2>())) <=
+                                 options.thin_line_band_m;
+    }
+    if (!straight) continue;
+    bool joined = false;
+    for (std::size_t o = 0; o < objects.size() && !joined; ++o) {
+      const Blob& f = objects[o].blob;
+      const Eigen::Vector2d f_axis(std::cos(f.yaw), std::sin(f.yaw));
+      const Eigen::Vector2d f_normal(-f_axis.y(), f_axis.x());
+      bool on_line = true;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const int i : piece) {
+        const Eigen::Vector2d d = points[i].head<2>() - f.centroid.head<2>();
+        on_line = on_line && std::abs(f_normal.dot(d)) <= options.thin_line_band_m;
+        lo = std::min(lo, f_axis.dot(d)), hi = std::max(hi, f_axis.dot(d));
+      }
+      const double half = 0.5 * f.size.x();
+      if (on_line && lo < half + kJoin && hi > -half - kJoin) {
+        std::vector<int>& members = objects[o].members;
+        members.insert(members.end(), piece.begin(), piece.end());
+        objects[o].blob = ThinBlob(points, members, 0, options.table_z);
+        joined = true;
+      }
+    }
+    if (!joined) objects.push_back({std::move(piece), line});
+  }
+  return objects;
+}
+
 }  // namespace
 
 void FindThinObjects(std::span<const StripePolyline> polylines, const SegmentationOptions& options,
@@ -299,7 +352,8 @@ namespace stereo {
 void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationOptions& options,
                      Segmentation& out) {
   using segmentation_internal::BlobClearance;
-  using segmentation_internal::ThinBlob;
+  using segmentation_internal::JoinLinePieces;
+  using segmentation_internal::LineObject;
   const BlobClearance clearance(out.blobs, options.thin_clearance_m);
   // Each ridge's points between the two heights, when enough of them and none near a blob.
   std::vector<Eigen::Vector3d> points;
@@ -321,51 +375,117 @@ void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationO
         std::max<double>(options.ridge_min_points, options.ridge_min_share * ridge.points.size());
     if (clear && static_cast<double>(piece.size()) >= needed) pieces.push_back(std::move(piece));
   }
-  // Longest first; a piece on an object's line (every point within the band) whose span comes
-  // within 3 cm of the object's joins it.
-  std::stable_sort(pieces.begin(), pieces.end(),
-                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
-  constexpr double kJoin = 0.03;
-  std::vector<std::vector<int>> objects;
-  std::vector<Blob> fitted;
-  for (const std::vector<int>& piece : pieces) {
-    const Blob line = ThinBlob(points, piece, 0, options.table_z);
-    const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
-    const Eigen::Vector2d normal(-axis.y(), axis.x());
-    bool straight = true;
-    for (const int i : piece) {
-      straight = straight && std::abs(normal.dot(points[i].head<2>() - line.centroid.head<2>())) <=
-                                 options.thin_line_band_m;
-    }
-    if (!straight) continue;
-    bool joined = false;
-    for (std::size_t o = 0; o < objects.size() && !joined; ++o) {
-      const Blob& f = fitted[o];
-      const Eigen::Vector2d f_axis(std::cos(f.yaw), std::sin(f.yaw));
-      const Eigen::Vector2d f_normal(-f_axis.y(), f_axis.x());
-      bool on_line = true;
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (const int i : piece) {
-        const Eigen::Vector2d d = points[i].head<2>() - f.centroid.head<2>();
-        on_line = on_line && std::abs(f_normal.dot(d)) <= options.thin_line_band_m;
-        lo = std::min(lo, f_axis.dot(d)), hi = std::max(hi, f_axis.dot(d));
-      }
-      const double half = 0.5 * f.size.x();
-      if (on_line && lo < half + kJoin && hi > -half - kJoin) {
-        objects[o].insert(objects[o].end(), piece.begin(), piece.end());
-        fitted[o] = ThinBlob(points, objects[o], 0, options.table_z);
-        joined = true;
-      }
-    }
-    if (!joined) objects.push_back(piece), fitted.push_back(line);
-  }
-  for (std::size_t o = 0; o < objects.size(); ++o) {
-    if (fitted[o].size.x() < options.ridge_min_length_m) continue;
-    Blob blob = fitted[o];
+  // Longest first; pieces of one line are one object.
+  for (LineObject& object : JoinLinePieces(points, std::move(pieces), options)) {
+    if (object.blob.size.x() < options.ridge_min_length_m) continue;
+    Blob blob = std::move(object.blob);
     blob.id = static_cast<int>(out.blobs.size());
     out.blobs.push_back(std::move(blob));
     ++out.thin_objects;
     ++out.ridge_objects;
+  }
+}
+
+}  // namespace stereo
+
+namespace stereo {
+
+Expected<void> CrossRidgeOptions::Validate() const {
+  if (!(min_contrast_dn >= 0.0 && min_contrast_dn < 255.0)) {
+    return Error{"cross ridges: min_contrast_dn must be in [0, 255) DN, got " +
+                 std::to_string(min_contrast_dn)};
+  }
+  if (!(max_rows > 0.0 && max_rows <= 20.0)) {
+    return Error{"cross ridges: max_rows must be in (0, 20], got " + std::to_string(max_rows)};
+  }
+  if (min_crossings < 2) {
+    return Error{"cross ridges: min_crossings must be at least 2, got " +
+                 std::to_string(min_crossings)};
+  }
+  if (!(min_height_m >= 0.0 && min_height_m < 0.1)) {
+    return Error{"cross ridges: min_height_m must be in [0, 0.1) metres, got " +
+                 std::to_string(min_height_m)};
+  }
+  return {};
+}
+
+void AddCrossRidgeObjects(std::span<const StripeSegment> cross_ridges,
+                          std::span<const StripeSegment> left,
+                          std::span<const StripePolyline> polylines, const CrossRidgeOptions& cross,
+                          const SegmentationOptions& options, Segmentation& out) {
+  using segmentation_internal::BlobClearance;
+  using segmentation_internal::JoinLinePieces;
+  using segmentation_internal::LineObject;
+  if (cross_ridges.empty() || polylines.empty()) return;
+  const BlobClearance clearance(out.blobs, options.thin_clearance_m);
+  std::vector<std::size_t> first_point(polylines.size() + 1, 0);
+  for (std::size_t l = 0; l < polylines.size(); ++l) {
+    first_point[l + 1] = first_point[l] + polylines[l].points.size();
+  }
+  // Per ridge, per polyline crossing it: the stripe points on it in no blob (flat indices) and the
+  // highest of them, which lies on the object's top, along its axis.
+  std::vector<Eigen::Vector3d> tops;
+  std::vector<std::vector<int>> on_ridge;  // for each top, its crossing's points
+  std::vector<std::vector<int>> pieces;
+  for (const StripeSegment& ridge : cross_ridges) {
+    if (ridge.length() == 0) continue;
+    const auto [lowest, highest] = std::minmax_element(ridge.x.begin(), ridge.x.end());
+    const double y_lo = *lowest - cross.max_rows, y_hi = *highest + cross.max_rows;
+    std::vector<Eigen::Vector3d> ridge_tops;
+    std::vector<std::vector<int>> ridge_points;
+    std::vector<double> heights;
+    bool clear = true;
+    for (std::size_t l = 0; l < polylines.size() && clear; ++l) {
+      const StripePolyline& line = polylines[l];
+      const int n = static_cast<int>(line.points.size());
+      if (n == 0 || line.y_first > y_hi || line.y_first + n - 1 < y_lo) continue;
+      const StripeSegment& segment = left[static_cast<std::size_t>(line.left)];
+      std::vector<int> points;
+      int top = -1;
+      for (int k = std::max(0, static_cast<int>(std::ceil(y_lo)) - line.y_first);
+           k < n && line.y_first + k <= y_hi; ++k) {
+        const int row = line.y_first + k;
+        if (!segment.covers(row)) continue;
+        const int column = static_cast<int>(std::lround(segment.x_at(row)));
+        if (!ridge.covers(column) || std::abs(row - ridge.x_at(column)) > cross.max_rows) continue;
+        const int flat = static_cast<int>(first_point[l]) + k;
+        if (out.labels[static_cast<std::size_t>(flat)] >= 0) continue;
+        points.push_back(flat);
+        if (top < 0 || line.points[k].z() > line.points[top].z()) top = k;
+      }
+      if (points.empty()) continue;
+      const Eigen::Vector3d& p = line.points[top];
+      clear = !clearance.Near(p);
+      ridge_tops.push_back(p);
+      ridge_points.push_back(std::move(points));
+      heights.push_back(p.z() - options.table_z);
+    }
+    if (!clear || static_cast<int>(ridge_tops.size()) < cross.min_crossings) continue;
+    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+    const double median = heights[heights.size() / 2];
+    if (!(median >= cross.min_height_m && median <= options.ridge_max_height_m)) continue;
+    std::vector<int> piece;
+    for (std::size_t c = 0; c < ridge_tops.size(); ++c) {
+      piece.push_back(static_cast<int>(tops.size()));
+      tops.push_back(ridge_tops[c]);
+      on_ridge.push_back(std::move(ridge_points[c]));
+    }
+    pieces.push_back(std::move(piece));
+  }
+  for (LineObject& object : JoinLinePieces(tops, std::move(pieces), options)) {
+    if (object.blob.size.x() < options.ridge_min_length_m) continue;
+    Blob blob = std::move(object.blob);
+    blob.id = static_cast<int>(out.blobs.size());
+    blob.points = 0;
+    for (const int t : object.members) {
+      for (const int flat : on_ridge[static_cast<std::size_t>(t)]) {
+        out.labels[static_cast<std::size_t>(flat)] = blob.id;
+        ++blob.points;
+      }
+    }
+    out.blobs.push_back(std::move(blob));
+    ++out.thin_objects;
+    ++out.cross_ridge_objects;
   }
 }
 

@@ -74,6 +74,9 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
                "no second pass for thin objects below --above-table (straws)");
   app.add_flag("--no-ridges{false}", o.find_ridges,
                "no thin objects from the ambient images' ridges (straws along the stripes)");
+  app.add_flag("--no-cross-ridges{false}", o.find_cross_ridges,
+               "no thin objects from the left ambient image's ridges across the stripes "
+               "(straws crossing the stripes)");
   app.add_option("--thin-noise-k", o.segmentation.thin_noise_k,
                  "a thin object's points stand this many table-noise sigmas high")
       ->capture_default_str();

@@ -63,6 +63,11 @@ struct PerceptionOptions {
   // Needs the scene's ambient images; without them nothing is done.
   bool find_ridges = true;
   StripeExtractionOptions ridges = RidgeExtractionOptions();
+  // Thin objects across the stripes: the left ambient image's ridges found column by column
+  // (ExtractCrossRidges, with the `ridges` options) and the stripe points on them
+  // (AddCrossRidgeObjects). Needs find_ridges and the ambient images.
+  bool find_cross_ridges = true;
+  CrossRidgeOptions cross_ridges;
   Expected<void> Validate() const;
 };
 
@@ -73,6 +78,10 @@ struct SceneStripes {
   // when not asked for or the scene has no ambient images.
   StripeExtraction ridges_left;
   StripeExtraction ridges_right;
+  // The left ambient image's ridges across the stripes (PerceptionOptions::find_cross_ridges):
+  // found on the transposed image, so a segment's "rows" are the image's columns and its x the
+  // sub-pixel row; only those standing out on both sides (CrossRidgeOptions::min_contrast_dn).
+  StripeExtraction cross_ridges_left;
   double extraction_ms = 0.0;  // both images, with the rectification when there was one
   // The matrices of the images the segments come from: the scene's own, or the rectified ones.
   Matrix34d P_left = Matrix34d::Zero();
@@ -114,6 +123,13 @@ Expected<SceneStripes> ExtractScene(const Scene& scene, const PerceptionOptions&
 // working volume cannot be computed for (not parallel, swapped, camera below the table).
 Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripes,
                                   const PerceptionOptions& options = {});
+
+// The ridges of an 8-bit grey image that run from column to column (see SceneStripes::
+// cross_ridges_left): ExtractStripes of the transposed image, keeping the ridges whose mean
+// brightness stands at least min_contrast_dn above the pixels 3 rows away on each side.
+Expected<StripeExtraction> ExtractCrossRidges(const cv::Mat& image,
+                                              const StripeExtractionOptions& options,
+                                              double min_contrast_dn);
 
 // ExtractScene then RecoverScene; timing.extraction_ms filled in.
 Expected<Perception> Perceive(const Scene& scene, const PerceptionOptions& options = {});

@@ -96,6 +96,25 @@ struct SegmentationOptions {
   Expected<void> Validate() const;
 };
 
+// Cross ridges (AddCrossRidgeObjects): a thin object lying across the stripes is a bright line
+// of the ambient image running from column to column, which the stripes cross. Found column by
+// column (ExtractCrossRidges: the ridge extraction on the transposed image), a ridge whose mean
+// brightness stands min_contrast_dn above the pixels 3 rows away on both sides (a line, not the
+// edge of a bright face) is a thin object when the stripe points on it (within max_rows rows of
+// it in the left image, in no blob) come from at least min_crossings polylines, the median of
+// the crossings' highest points lies between min_height_m and the segmentation's
+// ridge_max_height_m, the highest points lie along one line (thin_line_band_m) over at least
+// ridge_min_length_m, and none comes within thin_clearance_m of a blob. Chosen on 200 scenes with
+// renderer seeds 5000..5199.
+struct CrossRidgeOptions {
+  double min_contrast_dn = 4.0;  // mean over the ridge, against the pixels 3 rows away each side
+  double max_rows = 2.5;
+  int min_crossings = 3;
+  double min_height_m = 0.002;
+
+  Expected<void> Validate() const;
+};
+
 struct Blob {
   int id = 0;
   // Centre of the fitted box: the footprint rectangle's centre at half the height.
@@ -111,9 +130,10 @@ struct Segmentation {
   std::vector<Blob> blobs;  // largest first, then the thin objects; ids 0, 1, ...
   int table_points = 0;
   int outliers = 0;
-  int jump_points = 0;    // dropped by max_row_step_m
-  int thin_objects = 0;   // blobs found by the thin-object pass (counted in `blobs`)
-  int ridge_objects = 0;  // of those, found from the ambient images' ridges
+  int jump_points = 0;          // dropped by max_row_step_m
+  int thin_objects = 0;         // blobs found by the thin-object pass (counted in `blobs`)
+  int ridge_objects = 0;        // of those, found from the ambient images' ridges
+  int cross_ridge_objects = 0;  // of those, from the left ambient image's cross ridges
   // For each input point (polylines in order, then their points): its blob id, or -1 (table,
   // outlier or noise cluster).
   std::vector<int> labels;
@@ -128,5 +148,16 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
 // SegmentObjects (valid).
 void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationOptions& options,
                      Segmentation& out);
+
+// Thin objects across the stripes (see CrossRidgeOptions): `cross_ridges` from
+// ExtractCrossRidges of the left ambient image (rows are its columns), `left` the left image's
+// stripe segments and `polylines` their triangulated pairs (in the same pixels), `out` their
+// segmentation. The objects are appended to out.blobs, their stripe points labelled, and counted
+// in out.thin_objects and out.cross_ridge_objects; pieces of one line are joined as in
+// AddRidgeObjects. `options` as given to SegmentObjects (valid).
+void AddCrossRidgeObjects(std::span<const StripeSegment> cross_ridges,
+                          std::span<const StripeSegment> left,
+                          std::span<const StripePolyline> polylines, const CrossRidgeOptions& cross,
+                          const SegmentationOptions& options, Segmentation& out);
 
 }  // namespace stereo
