@@ -267,7 +267,7 @@ struct RowWalk {
   const ActiveEntry* active;  // by x, and two +infinity sentinels
   std::size_t active_count;
   ActiveEntry* next;   // the next active list
-  ActiveEntry* ended;  // segments that end here (room for active_count), for the caller
+  ActiveEntry* ended;  // segments that end here (room for active_count + 1), for the caller
   float step;
   int max_gap;
   int min_length;  // a segment is kept when it is this long and its strongest peak ...
@@ -306,24 +306,36 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
   };
   // A segment that ends and is not kept (most are short chains of noise peaks) gives its chunk
   // back at once when it has one; the others are the caller's.
-  auto pass_over = [&](const ActiveEntry& e) {
-    if (y - e.last_y <= max_gap) {
-      *out++ = e;
-    } else if (e.last_y - e.first_y < std::min(min_length - 1, kChunkRows) ||
-               (e.last_y - e.first_y < kChunkRows && e.max_peak < strong)) {
-      free[free_count++] = e.chunk;
-    } else {
-      *ended++ = e;
-    }
+  // Passes over segment a when `pass`, without a branch: whether it is passed over, and then
+  // whether it survives its gap or ends (and so which list it goes to), follow no pattern that a
+  // branch predictor could learn. Each of the three places is written, and the one that counts
+  // advances. A segment that ends and is not kept (most are short chains of noise peaks) gives
+  // its chunk back at once when it has one; the others are the caller's.
+  auto pass_over_if = [&](bool pass) {
+    const ActiveEntry& e = *a;
+    const bool stays = y - e.last_y <= max_gap;
+    const int span = e.last_y - e.first_y;
+    // (& and |, not && and ||, which would branch.)
+    const bool dropped = (!stays) & ((span < std::min(min_length - 1, kChunkRows)) |
+                                     ((span < kChunkRows) & (e.max_peak < strong)));
+    *out = e;
+    out += pass & stays;
+    free[free_count] = e.chunk;
+    free_count += pass & dropped;
+    *ended = e;
+    ended += pass & (!stays) & (!dropped);
+    a += pass;
   };
   const Peak* const row_end = walk.row + walk.n;
   for (const Peak* peak = walk.row; peak != row_end; ++peak) {
     const float px = peak->x, height_dn = peak->height;
-    while (a->x < px - step) pass_over(*a++);
+    // Segments left behind.
+    const float reach = px - step;
+    while (a->x < reach) pass_over_if(true);
     // The nearer of the next two segments (a sentinel is never nearer).
     float distance = std::abs(a->x - px);
     for (float d_next; (d_next = std::abs(a[1].x - px)) < distance; distance = d_next) {
-      pass_over(*a++);
+      pass_over_if(true);
     }
     // Segment a is within reach, and the next peak is not nearer to it.
     if (distance <= step && !(std::abs(peak[1].x - a->x) < distance)) {
@@ -352,7 +364,7 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
       *out++ = {px, y, y, chunk, height_dn};
     }
   }
-  while (a != a_end) pass_over(*a++);
+  while (a != a_end) pass_over_if(true);
   pool.count = chunk_count;
   pool.free_count = free_count;
   ended_count = static_cast<std::size_t>(ended - walk.ended);
@@ -458,7 +470,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     pool.previous = chunk_previous.data();
     pool.free = free_chunks.data();
     next.Reserve(active_count + n + 2, 0);
-    ended.Reserve(active_count, 0);
+    ended.Reserve(active_count + 1, 0);
     std::size_t ended_count = 0;
     const std::size_t out = LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(),
                                      ended.data(), step, max_gap, options.min_length, strong},
