@@ -2,10 +2,10 @@
 // clean and with white noise), through the bundled knowledge base's grammar, fed in blocks as
 // from a microphone. Prints sentence accuracy, word error rate, deictic accuracy, rejections and
 // real-time factor per voice and condition; checks issue 8's goal of >= 95 % of sentences on
-// clean flite speech. Two goals are not met and are floors at what is measured, so that a
-// regression shows (the goals stay open in the issue): >= 90 % on the US espeak-ng voices (78.1 %
-// measured) and >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones
-// are (77.1 % / 13.3 % measured, held out: neither half is met).
+// clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal is not met and is
+// a floor at what is measured, so that a regression shows (the goal stays open in the issue):
+// >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are (76.2 % /
+// 13.3 % measured, held out: neither half is met).
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -103,14 +103,15 @@ TEST_F(SpeechCorpus, CleanFliteVoicesMeetTheGoal) {
   EXPECT_GE(total.SentenceAccuracy(), 0.95);
 }
 
-// Issue 8's goal is >= 90 % on the US espeak-ng voices: NOT MET (78.1 % of 64 sentences when
-// this was written; docs/speech.md). The floor is where it stands, less one sentence in 16.
-TEST_F(SpeechCorpus, CleanUsEspeakVoicesAreBelowTheGoal) {
+// Issue 8's goal: >= 90 % of the sentences exactly right on the US espeak-ng voices (90.6 %, 58 of
+// 64, when this was written, with the combined noise floors and the non-rhotic variants; 78.1 %
+// before; docs/speech.md). Met by one sentence: the check is the goal itself.
+TEST_F(SpeechCorpus, CleanUsEspeakVoicesMeetTheGoal) {
   const Score total = RunAll({{"espeak-ng", "en-us"}, {"espeak-ng", "en-us-nyc"}}, {kClean},
                              "espeak-ng US clean, all");
   std::printf("issue 8's goal for the US espeak-ng voices: 90 %%; measured %.1f %%\n",
               100 * total.SentenceAccuracy());
-  EXPECT_GE(total.SentenceAccuracy(), 0.71);
+  EXPECT_GE(total.SentenceAccuracy(), 0.90);
 }
 
 // Other espeak-ng voices (British, Caribbean) and a slow US voice: reported, no goal in the
@@ -161,13 +162,13 @@ double FlaggedAt(const std::vector<double>& margins, double threshold) {
 }
 
 // Issue 8: >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, on
-// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written 77.1 %
+// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written 76.2 %
 // of the held-out out-of-grammar sentences were flagged, and 13.3 % of the in-grammar ones
-// (mostly espeak-ng en-us-nyc, 8 of the 14 sentences the grammar search got wrong); both halves
-// are floors at where they stand (before the batch-CMN front end and the mean-word-margin rule:
-// 20 % / 0 %). The threshold is chosen on the tuning half here too, by the rule that chose the
-// shipped default (the strictest threshold that keeps the in-grammar flags at or under 10 %),
-// and must agree with it.
+// (mostly espeak-ng en-us-nyc); both halves are floors at where they stand (before the
+// batch-CMN front end and the mean-word-margin rule: 20 % / 0 %). The score compared is the
+// first noise floor's (Utterance::first_floor_score), whichever combined decode gave the words. The
+// threshold is chosen on the tuning half here too, by the rule that chose the shipped default (the
+// strictest threshold that keeps the in-grammar flags at or under 10 %), and must agree with it.
 TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   const std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
   const std::vector<Voice> held_out_voices = {
@@ -206,9 +207,10 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
       "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
       "in-grammar ones; measured %.1f %% / %.1f %%\n",
       100 * FlaggedAt(out_held, shipped), 100 * FlaggedAt(in_held, shipped));
-  // Neither half is met: both are held within three sentences of where they stand (14 and 81 of
-  // 105, 13.3 % and 77.1 %). The in-grammar half was met (0 %) by the earlier rule, which flagged
-  // 20 % of the out-of-grammar sentences.
+  // Neither half is met: both are held near where they stand (14 and 80 of 105, 13.3 % and
+  // 76.2 %): at most 16 in-grammar sentences flagged, at least 78 out-of-grammar ones. The
+  // in-grammar half was met (0 %) by the earlier rule, which flagged 20 % of the out-of-grammar
+  // sentences.
   EXPECT_LE(FlaggedAt(in_held, shipped), 0.16);
   EXPECT_GE(FlaggedAt(out_held, shipped), 0.74);
 }

@@ -12,14 +12,19 @@
 #include <cmn.h>
 #include <err.h>
 #include <feat.h>
+#include <fsg_model.h>
+#include <jsgf.h>
 #include <logmath.h>
 #include <pocketsphinx.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <random>
 #include <set>
+#include <sstream>
 #include <vector>
 
 namespace plan {
@@ -65,6 +70,28 @@ std::string BaseWord(const std::string& word) {
   return paren == std::string::npos || paren == 0 ? word : word.substr(0, paren);
 }
 
+// White Gaussian noise, low-passed by n[t] = a n[t-1] + w[t] (a = the floor's tilt; its power
+// is var(w) / (1 - a^2)), at the floor's level under a block's loudest power. Fixed seed: the
+// same recording gets the same floor.
+class NoiseFloorGenerator {
+ public:
+  void Add(std::span<const std::int16_t> samples, double loudest_power, const NoiseFloor& floor,
+           std::vector<std::int16_t>& out) {
+    const double power = loudest_power * std::pow(10.0, -floor.db_below_loudest / 10.0);
+    const double a = floor.tilt;
+    std::normal_distribution<double> gauss(0.0, std::sqrt(power * (1.0 - a * a)));
+    for (std::int16_t x : samples) {
+      state_ = a * state_ + gauss(rng_);
+      out.push_back(
+          static_cast<std::int16_t>(std::clamp(std::lround(x + state_), -32768L, 32767L)));
+    }
+  }
+
+ private:
+  std::mt19937 rng_{12345u};
+  double state_ = 0.0;
+};
+
 }  // namespace
 
 stereo::Expected<void> RecogniserOptions::Check() const {
@@ -78,6 +105,13 @@ stereo::Expected<void> RecogniserOptions::Check() const {
   if (gaussians_per_codebook < 1)
     return stereo::Unexpected("speech: gaussians_per_codebook must be >= 1");
   if (!(noise_floor_db >= 0.0)) return stereo::Unexpected("speech: noise_floor_db must be >= 0");
+  if (!(noise_floor_tilt >= 0.0 && noise_floor_tilt < 1.0))
+    return stereo::Unexpected("speech: noise_floor_tilt must be in [0, 1)");
+  for (const NoiseFloor& f : combined_noise_floors) {
+    if (!(f.db_below_loudest > 0.0 && f.tilt >= 0.0 && f.tilt < 1.0))
+      return stereo::Unexpected(
+          "speech: a combined noise floor needs a level > 0 dB, tilt in [0, 1)");
+  }
   if (extra_args.size() % 2 != 0 || extra_grammar_args.size() % 2 != 0)
     return stereo::Unexpected("speech: extra arguments come in -name value pairs");
   return {};
@@ -90,9 +124,14 @@ struct Recogniser::Decoders {
   bool has_grammar = false;
   bool started = false;
   std::size_t samples_fed = 0;
-  std::mt19937 noise_rng;
+  NoiseFloorGenerator floor;  // batch_cmn = false: the floor added as fed
   double loudest_power = 0.0;
-  std::vector<std::int16_t> noisy, audio;
+  struct Block {
+    std::size_t end;       // one past its last sample in audio
+    double loudest_power;  // of the loudest block fed up to this one, LSB^2
+  };
+  std::vector<Block> blocks;               // batch_cmn: the blocks fed
+  std::vector<std::int16_t> audio, noisy;  // batch_cmn: as fed; with a floor
   std::chrono::steady_clock::duration busy{};
   ~Decoders() {
     if (grammar) ps_free(grammar);
@@ -113,6 +152,61 @@ std::vector<mfcc_t> CepstralMean(ps_decoder_t* ps) {
 void SetCepstralMean(ps_decoder_t* ps, const std::vector<mfcc_t>& mean) {
   feat_t* feat = ps_get_feat(ps);
   if (!mean.empty() && feat && feat->cmn_struct) cmn_live_set(feat->cmn_struct, mean.data());
+}
+
+// WORD's first pronunciation with a word-final R after a vowel said as a schwa ("there" DH EH R
+// -> DH EH AH), as a non-rhotic speaker says it; empty when it has none.
+std::string NonRhoticPronunciation(const std::string& phones) {
+  static const std::set<std::string> kVowels = {"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER",
+                                                "EY", "IH", "IY", "OW", "OY", "UH", "UW"};
+  std::vector<std::string> p;
+  std::stringstream in(phones);
+  for (std::string x; in >> x;) p.push_back(x);
+  if (p.size() < 2 || p.back() != "R" || !kVowels.count(p[p.size() - 2])) return {};
+  p.back() = "AH";
+  std::string out;
+  for (const std::string& x : p) out += (out.empty() ? "" : " ") + x;
+  return out;
+}
+
+std::string LookUp(ps_decoder_t* ps, const std::string& word) {
+  char* phones = ps_lookup_word(ps, word.c_str());
+  if (!phones) return {};
+  std::string s = phones;
+  ckd_free(phones);
+  return s;
+}
+
+// JSGF compiled as ps_set_jsgf_string does (the public rule, the decoder's -lw), with each
+// word's non-rhotic pronunciation added to the dictionary as WORD(k) and to the graph as an
+// alternative of WORD. Null when the grammar does not compile.
+fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& jsgf) {
+  jsgf_t* grammar = jsgf_parse_string(jsgf.c_str(), nullptr);
+  if (!grammar) return nullptr;
+  jsgf_rule_t* rule = jsgf_get_public_rule(grammar);
+  fsg_model_t* fsg =
+      rule ? jsgf_build_fsg(grammar, rule, ps_get_logmath(ps),
+                            static_cast<float>(cmd_ln_float32_r(ps_get_config(ps), "-lw")))
+           : nullptr;
+  jsgf_grammar_free(grammar);
+  if (!fsg) return nullptr;
+  const int n = fsg_model_n_word(fsg);
+  for (int w = 0; w < n; ++w) {
+    const std::string word = fsg_model_word_str(fsg, w);
+    const std::string variant = NonRhoticPronunciation(LookUp(ps, word));
+    if (variant.empty()) continue;
+    // The first free WORD(k), or the one already holding this pronunciation (a grammar set again).
+    for (int k = 2;; ++k) {
+      const std::string name = word + "(" + std::to_string(k) + ")";
+      const std::string known = LookUp(ps, name);
+      if (known.empty() && ps_add_word(ps, name.c_str(), variant.c_str(), FALSE) < 0) break;
+      if (known.empty() || known == variant) {
+        fsg_model_add_alt(fsg, word.c_str(), name.c_str());
+        break;
+      }
+    }
+  }
+  return fsg;
 }
 
 }  // namespace
@@ -202,7 +296,12 @@ stereo::Expected<void> Recogniser::SetGrammar(const CommandGrammar& grammar) {
     return stereo::Unexpected("the pronouncing dictionary has no " + missing +
                               " (build the grammar with Recogniser::Dictionary())");
   }
-  if (ps_set_jsgf_string(decoders_->grammar, "commands", grammar.jsgf.c_str()) != 0) {
+  if (options_.non_rhotic_variants) {
+    fsg_model_t* fsg = CompileWithNonRhoticVariants(decoders_->grammar, grammar.jsgf);
+    const bool set = fsg && ps_set_fsg(decoders_->grammar, "commands", fsg) >= 0;
+    if (fsg) fsg_model_free(fsg);  // the search holds its own reference
+    if (!set) return stereo::Unexpected("pocketsphinx could not load the command grammar");
+  } else if (ps_set_jsgf_string(decoders_->grammar, "commands", grammar.jsgf.c_str()) != 0) {
     return stereo::Unexpected("pocketsphinx could not load the command grammar");
   }
   if (ps_set_search(decoders_->grammar, "commands") != 0) {
@@ -213,9 +312,8 @@ stereo::Expected<void> Recogniser::SetGrammar(const CommandGrammar& grammar) {
   return {};
 }
 
-void Recogniser::Start() {
+void Recogniser::StartDecoders() {
   Decoders& d = *decoders_;
-  HMI_CHECK(d.has_grammar);
   for (auto [ps, mean] : {std::pair{d.grammar, &d.initial_mean_grammar},
                           std::pair{d.phones, &d.initial_mean_phones}}) {
     if (!ps) continue;
@@ -223,10 +321,17 @@ void Recogniser::Start() {
     if (options_.reset_cepstral_mean) SetCepstralMean(ps, *mean);
     ps_start_utt(ps);
   }
+}
+
+void Recogniser::Start() {
+  Decoders& d = *decoders_;
+  HMI_CHECK(d.has_grammar);
+  StartDecoders();
   d.started = true;
-  d.noise_rng.seed(12345u);
+  d.floor = NoiseFloorGenerator();
   d.loudest_power = 0.0;
   d.audio.clear();
+  d.blocks.clear();
   d.samples_fed = 0;
   d.busy = {};
 }
@@ -239,19 +344,18 @@ void Recogniser::Feed(std::span<const std::int16_t> samples) {
     double power = 0.0;
     for (std::int16_t x : samples) power += double(x) * double(x);
     d.loudest_power = std::max(d.loudest_power, power / double(samples.size()));
-    const double sigma =
-        std::sqrt(d.loudest_power * std::pow(10.0, -options_.noise_floor_db / 10.0));
-    std::normal_distribution<double> gauss(0.0, sigma);
-    d.noisy.resize(samples.size());
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      d.noisy[i] = static_cast<std::int16_t>(
-          std::clamp(std::lround(samples[i] + gauss(d.noise_rng)), -32768L, 32767L));
-    }
-    samples = d.noisy;
   }
   if (options_.batch_cmn) {
+    // The floors are added at Finish(), each block's from the loudest block up to it.
     d.audio.insert(d.audio.end(), samples.begin(), samples.end());
+    d.blocks.push_back({d.audio.size(), d.loudest_power});
   } else {
+    if (options_.noise_floor_db > 0.0) {
+      d.noisy.clear();
+      d.floor.Add(samples, d.loudest_power, {options_.noise_floor_db, options_.noise_floor_tilt},
+                  d.noisy);
+      samples = d.noisy;
+    }
     ps_process_raw(d.grammar, samples.data(), samples.size(), FALSE, FALSE);
     if (d.phones) ps_process_raw(d.phones, samples.data(), samples.size(), FALSE, FALSE);
   }
@@ -264,14 +368,54 @@ Utterance Recogniser::Finish() {
   HMI_CHECK(d.started);
   const auto t0 = std::chrono::steady_clock::now();
   d.started = false;
-  if (options_.batch_cmn && !d.audio.empty()) {
-    ps_process_raw(d.grammar, d.audio.data(), d.audio.size(), FALSE, TRUE);
-    if (d.phones) ps_process_raw(d.phones, d.audio.data(), d.audio.size(), FALSE, TRUE);
+  std::vector<NoiseFloor> floors = {{options_.noise_floor_db, options_.noise_floor_tilt}};
+  if (options_.batch_cmn && d.phones) {
+    floors.insert(floors.end(), options_.combined_noise_floors.begin(),
+                  options_.combined_noise_floors.end());
   }
+  // The answer is the decode with the highest rejection score; the rejection is the first
+  // floor's (RecogniserOptions::combined_noise_floors).
+  std::optional<Utterance> best;
+  std::optional<double> first_score;
+  for (std::size_t i = 0; i < floors.size(); ++i) {
+    if (i > 0) StartDecoders();
+    if (options_.batch_cmn && !d.audio.empty()) {
+      const std::vector<std::int16_t>* audio = &d.audio;
+      if (floors[i].db_below_loudest > 0.0) {
+        NoiseFloorGenerator floor;
+        d.noisy.clear();
+        std::size_t begin = 0;
+        for (const Decoders::Block& block : d.blocks) {
+          floor.Add(std::span(d.audio).subspan(begin, block.end - begin), block.loudest_power,
+                    floors[i], d.noisy);
+          begin = block.end;
+        }
+        audio = &d.noisy;
+      }
+      ps_process_raw(d.grammar, audio->data(), audio->size(), FALSE, TRUE);
+      if (d.phones) ps_process_raw(d.phones, audio->data(), audio->size(), FALSE, TRUE);
+    }
+    ps_end_utt(d.grammar);
+    if (d.phones) ps_end_utt(d.phones);
+    Utterance u = ReadHypothesis();
+    u.noise_floor = i;
+    if (i == 0) first_score = u.rejection_score;
+    const double lowest = -std::numeric_limits<double>::infinity();
+    if (!best || u.rejection_score.value_or(lowest) > best->rejection_score.value_or(lowest)) {
+      best = std::move(u);
+    }
+  }
+  best->first_floor_score = first_score;
+  Decide(*best, first_score);
   d.audio.clear();
-  ps_end_utt(d.grammar);
-  if (d.phones) ps_end_utt(d.phones);
+  d.blocks.clear();
+  d.busy += std::chrono::steady_clock::now() - t0;
+  best->decode_seconds = std::chrono::duration<double>(d.busy).count();
+  return std::move(*best);
+}
 
+Utterance Recogniser::ReadHypothesis() const {
+  Decoders& d = *decoders_;
   Utterance u;
   u.unspeakable = grammar_.unspeakable;
   u.audio_seconds = static_cast<double>(d.samples_fed) / kSpeechSampleRate;
@@ -299,10 +443,7 @@ Utterance Recogniser::Finish() {
   std::string joined;
   for (const std::string& w : words) joined += (joined.empty() ? "" : " ") + w;
   u.best_guess = joined;
-  if (words.empty()) {
-    u.words.clear();
-    u.reason = "nothing heard";
-  } else if (d.phones) {
+  if (!words.empty() && d.phones) {
     int32 phone_score = 0;
     ps_get_hyp(d.phones, &phone_score);
     const double frames = std::max(1, last_frame - first_frame + 1);
@@ -341,29 +482,44 @@ Utterance Recogniser::Finish() {
     for (std::size_t i = 0; i < k; ++i) sum += sorted[i];
     if (k > 0) u.worst_words_margin = sum / double(k);
     u.rejection_score = *u.margin + options_.worst_word_weight * u.worst_words_margin.value_or(0.0);
-    const double z = (*u.rejection_score + options_.rejection_margin) / options_.confidence_scale;
-    u.confidence = 1.0 / (1.0 + std::exp(-z));
-    if (*u.rejection_score < -options_.rejection_margin) {
-      u.reason = "out of grammar: rejection score " +
-                 std::to_string(*u.rejection_score).substr(0, 5) + " below -" +
-                 std::to_string(options_.rejection_margin).substr(0, 4) +
-                 " (the grammar fits much worse than free phones); best guess '" + joined + "'";
+  }
+  return u;
+}
+
+void Recogniser::Decide(Utterance& u, std::optional<double> score) const {
+  std::vector<std::string> words;
+  for (const SpokenWord& w : u.words) words.push_back(w.word);
+  if (words.empty()) {
+    u.reason = "nothing heard";
+  } else if (decoders_->phones) {
+    if (!score) {
+      u.confidence = 0.0;
+      u.reason =
+          "out of grammar: the grammar search over the first noise floor found no path; "
+          "best guess '" +
+          u.best_guess + "'";
     } else {
-      u.understood = true;
+      const double z = (*score + options_.rejection_margin) / options_.confidence_scale;
+      u.confidence = 1.0 / (1.0 + std::exp(-z));
+      if (*score < -options_.rejection_margin) {
+        u.reason = "out of grammar: rejection score " + std::to_string(*score).substr(0, 5) +
+                   " below -" + std::to_string(options_.rejection_margin).substr(0, 4) +
+                   " (the grammar fits much worse than free phones); best guess '" + u.best_guess +
+                   "'";
+      } else {
+        u.understood = true;
+      }
     }
   } else {
     u.confidence = 1.0;
     u.understood = true;
   }
   if (u.understood) {
-    u.text = joined;
+    u.text = u.best_guess;
     u.command = PlannerText(grammar_, words);
   } else {
     u.words.clear();
   }
-  d.busy += std::chrono::steady_clock::now() - t0;
-  u.decode_seconds = std::chrono::duration<double>(d.busy).count();
-  return u;
 }
 
 Utterance Recogniser::Decode(std::span<const std::int16_t> samples) {

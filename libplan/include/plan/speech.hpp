@@ -50,6 +50,10 @@ struct Utterance {
   double audio_seconds = 0.0;                // length of the input audio
   double decode_seconds = 0.0;               // wall-clock time spent decoding
   std::vector<std::string> unspeakable;      // grammar nouns left out: not in the dictionary
+  // With combined noise floors (plan/speech_recogniser.hpp): which floor's decode gave the words
+  // and the scores above (0: the first), and the first floor's rejection score, which decides.
+  std::size_t noise_floor = 0;
+  std::optional<double> first_floor_score;
 };
 
 // The DATASET.md "hmi-listen" object: text, words[{word,start,end}], confidence, understood,

@@ -20,6 +20,10 @@
 // (0.5 at the threshold). The threshold was chosen on a tuning set and is measured on others
 // (docs/speech.md). Grammar decodes give no posterior (ps_get_prob is 0), hence this score.
 //
+// System combination: the recording is decoded over two noise floors (white at 50 dB under the
+// loudest block; low-passed at 35 dB) and the decode with the higher score gives the words; the
+// first floor's score decides the rejection (RecogniserOptions::combined_noise_floors).
+//
 // Word times come from the grammar path's segmentation at 100 frames per second, in seconds from
 // the start of the audio fed since Start(); silence removal is off so pauses keep their length.
 #pragma once
@@ -36,6 +40,13 @@
 #include "stereo/expected.hpp"
 
 namespace plan {
+
+// A noise floor added before decoding: white Gaussian noise at DB_BELOW_LOUDEST under the loudest
+// block fed so far, low-passed by n[t] = tilt n[t-1] + w[t] (0: white), at the same power.
+struct NoiseFloor {
+  double db_below_loudest = 50.0;
+  double tilt = 0.0;
+};
 
 struct RecogniserOptions {
   // Debian's pocketsphinx-en-us: the acoustic model folder and the pronouncing dictionary.
@@ -61,6 +72,10 @@ struct RecogniserOptions {
   // DH IY; pocketsphinx's -fsgusealtpron). Off: the first pronunciation of each word only, which
   // measured better (reduced "that" took many a "the", docs/speech.md).
   bool alternative_pronunciations = false;
+  // Each grammar word whose first pronunciation ends in a vowel and R also gets a non-rhotic one,
+  // the R said as a schwa ("there" DH EH R -> DH EH AH; "here", "four"): r-dropping accents (New
+  // York, most of England) say it so. Added to the grammar graph whatever the setting above.
+  bool non_rhotic_variants = true;
   // With batch_cmn = false only: each Start() begins from the model's initial cepstral mean
   // (reproducible per recording); false: the mean adapts across recordings, as it would on a
   // live microphone.
@@ -76,12 +91,23 @@ struct RecogniserOptions {
   // on is as clean as synthetic speech's digital silence; 0: none. A real microphone's own floor
   // is usually above it, so it changes little there (docs/speech.md).
   double noise_floor_db = 50.0;
+  // The floor's spectrum: a one-pole low-pass n[t] = a n[t-1] + w[t] of the white noise with
+  // a = noise_floor_tilt (0: white), at the same power.
+  double noise_floor_tilt = 0.0;
+  // System combination (batch_cmn with the phone loop only): each recording is decoded again
+  // over each of these floors, and the hypothesis with the highest rejection score (below) is the
+  // answer, with its own scores and word times; whether it is rejected is still decided by the
+  // first floor's score (Utterance::first_floor_score), on which the threshold was chosen. Each
+  // floor costs one more decode of both searches. Default: 35 dB under the loudest block,
+  // low-passed (a = 0.9: -6 dB per octave above about 270 Hz), which hears word pauses as
+  // pauses where the white floor heard a fricative; measured in docs/speech.md.
+  std::vector<NoiseFloor> combined_noise_floors = {{35.0, 0.9}};
   // Extra pocketsphinx arguments ("-name", "value", ...): for both decoders, and for the
   // grammar search only. Empty by default (the measured settings above are the defaults).
   std::vector<std::string> extra_args;
   std::vector<std::string> extra_grammar_args;
-  // Validity: a positive block size and scale, a non-negative margin and noise floor, an even
-  // number of extra arguments.
+  // Validity: a positive block size and scale, a non-negative margin and noise floor, tilts in
+  // [0, 1), combined floors above 0 dB, an even number of extra arguments.
   stereo::Expected<void> Check() const;
 };
 
@@ -119,6 +145,10 @@ class Recogniser {
 
  private:
   struct Decoders;
+  void StartDecoders();              // a new stream and utterance in both decoders
+  Utterance ReadHypothesis() const;  // the ended utterance's words and scores
+  // Confidence, understood or the reason not, from SCORE (the first floor's rejection score).
+  void Decide(Utterance& u, std::optional<double> score) const;
   Recogniser(RecogniserOptions options, std::unique_ptr<Decoders> decoders);
   RecogniserOptions options_;
   std::unique_ptr<Decoders> decoders_;
