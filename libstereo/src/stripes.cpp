@@ -144,7 +144,7 @@ int PeakCentres(const std::uint8_t* d, const std::uint8_t* raw, int width, const
 // copying one out reads a few chunks instead of following a link per row, and a chunk is taken
 // again as soon as its segment has ended, so that the pool stays small (and in cache) while an
 // ambient image's noise starts and ends thousands of short chains.
-constexpr int kChunkRows = 16;
+constexpr int kChunkRows = 32;
 
 struct RowRecord {
   float x;
