@@ -8,6 +8,14 @@
 #include <optional>
 
 namespace stereo {
+#if defined(HMI_STRIPE_SCAN_AVX2)
+namespace triangulate_internal {
+// triangulate_avx2.cpp: the points of rows 0 .. 4 floor(n / 4) - 1 of the loop below into
+// out (three doubles a point, no checks); returns how many.
+int ReprojectRowsAvx2(const double* Q, const float* lx, const float* rx, int y0, int n,
+                      double* out);
+}  // namespace triangulate_internal
+#endif
 namespace {
 
 // Residuals (pixels) of X in both cameras, and their Jacobian (4x3).
@@ -105,6 +113,9 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
   // A rectified pair's rows go through its reprojection matrix (the linear solution, met
   // exactly: no reprojection error); any other pair, or refinement, through TriangulatePoint.
   const auto fast = refine ? std::nullopt : RectifiedReprojection(P_left, P_right);
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+#endif
   for (const SegmentPairIndex& pair : pairs) {
     const StripeSegment& l = left[pair.left];
     const StripeSegment& r = right[pair.right];
@@ -125,9 +136,16 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
       const int n = y1 - y0 + 1;
       polyline.points.resize(n);
       Eigen::Vector3d* out = polyline.points.data();
-      int kept = 0;
-      for (; kept < n; ++kept) {
-        const double x = lx[kept], y = y0 + kept, d = x - rx[kept];
+      // Every row's point first (four at a time where the CPU has AVX2: the divisions are most
+      // of the time), then the rows kept. A row where w = 0 gives a point that is not finite.
+      int computed = 0;
+#if defined(HMI_STRIPE_SCAN_AVX2)
+      if (avx2) {
+        computed = triangulate_internal::ReprojectRowsAvx2(Q.data(), lx, rx, y0, n, out->data());
+      }
+#endif
+      for (int k = computed; k < n; ++k) {
+        const double x = lx[k], y = y0 + k, d = x - rx[k];
 #if defined(__FMA__)  // Eigen's multiply-adds are then fused
         auto h = [&](int i) {
           return std::fma(Q(i, 2), d, std::fma(Q(i, 1), y, Q(i, 0) * x)) + Q(i, 3);
@@ -136,12 +154,14 @@ std::vector<StripePolyline> TriangulatePairs(std::span<const StripeSegment> left
         auto h = [&](int i) { return ((Q(i, 0) * x + Q(i, 1) * y) + Q(i, 2) * d) + Q(i, 3); };
 #endif
         const double w = h(3);
-        if (!(w != 0.0)) break;
-        const Eigen::Vector3d X(h(0) / w, h(1) / w, h(2) / w);
+        out[k] = Eigen::Vector3d(h(0) / w, h(1) / w, h(2) / w);
+      }
+      int kept = 0;
+      for (; kept < n; ++kept) {
+        const Eigen::Vector3d& X = out[kept];
         if (!(fast->depth_row.head<3>().dot(X) + fast->depth_row.w() > 0.0) || !X.allFinite()) {
           break;
         }
-        out[kept] = X;
       }
       polyline.points.resize(kept);
     } else {
