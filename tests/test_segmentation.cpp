@@ -194,6 +194,11 @@ TEST(Segmentation, FindsAStrawBelowTheTableBand) {
   stereo::SegmentationOptions off;
   off.find_thin_objects = false;
   EXPECT_TRUE(stereo::SegmentObjects(polylines, off)->blobs.empty());
+  // A thin object is no higher than it is thick: with 80 % of its points required below 4 mm,
+  // this 6 mm straw's (most stand 5 to 6 mm) are too high.
+  stereo::SegmentationOptions flat;
+  flat.thin_max_typical_height_m = 0.004;
+  EXPECT_TRUE(stereo::SegmentObjects(polylines, flat)->blobs.empty());
 }
 
 TEST(Segmentation, InventsNoThinObjectFromTableNoise) {
@@ -226,6 +231,7 @@ TEST(Segmentation, BadThinObjectOptionsAreRefused) {
   refused([](auto& o) { o.thin_max_height_m = 0.001; }, "thin_max_height_m");
   refused([](auto& o) { o.thin_cluster_radius_m = 0; }, "thin_cluster_radius_m");
   refused([](auto& o) { o.thin_line_band_m = 0; }, "thin_line_band_m");
+  refused([](auto& o) { o.thin_max_typical_height_m = 0; }, "thin_max_typical_height_m");
   refused([](auto& o) { o.thin_max_polyline_share = 0; }, "thin_max_polyline_share");
   refused([](auto& o) { o.viewpoint = Eigen::Vector3d(0, std::nan(""), 0); }, "viewpoint");
 }

@@ -345,6 +345,8 @@ Expected<void> SegmentationOptions::Validate() const {
     return Unexpected("thin_whole_polyline_share must be in (0, 1]");
   if (!(thin_line_band_m > 0.0 && thin_line_band_m < 1.0))
     return Unexpected("thin_line_band_m must be in (0, 1) metres");
+  if (!(thin_max_typical_height_m > 0.0 && thin_max_typical_height_m < 1.0))
+    return Unexpected("thin_max_typical_height_m must be in (0, 1) metres");
   if (!(ridge_min_height_m >= 0.0 && ridge_max_height_m > ridge_min_height_m &&
         ridge_max_height_m < 1.0)) {
     return Unexpected(

@@ -336,6 +336,13 @@ void FindThinObjects(std::span<const StripePolyline> polylines, const Segmentati
                               longest_run > options.thin_max_polyline_share * count)) {
       continue;
     }
+    // No higher than it is thick: the 80th percentile of its points' heights.
+    std::vector<double> heights;
+    heights.reserve(members.size());
+    for (const int i : members) heights.push_back(raised[i].z() - options.table_z);
+    const auto typical = heights.begin() + (heights.size() * 8) / 10;
+    std::nth_element(heights.begin(), typical, heights.end());
+    if (*typical > options.thin_max_typical_height_m) continue;
     const Blob blob =
         ThinBlob(raised, members, static_cast<int>(out.blobs.size()), options.table_z);
     if (blob.size.x() < options.thin_min_length_m) continue;

@@ -82,6 +82,10 @@ struct SegmentationOptions {
       0.8;                          // ... that share of the polyline's inner points is raised
   double thin_min_length_m = 0.06;  // extent along its principal axis
   double thin_line_band_m = 0.005;  // its points lie this close to one line (it is straight)
+  // 80 % of its points lie lower than this: a thin object lying on the table is no thicker,
+  // while a cluster of wrong pairs' points or an object's tail scatters higher (tuning set: the
+  // straws' 80th percentiles 7.4 mm at most, the false thin objects' 8.3 to 11.4 mm but one).
+  double thin_max_typical_height_m = 0.008;
 
   // Ridges (AddRidgeObjects): a triangulated ridge of the ambient images is a thin object when
   // at least ridge_min_share of its points, and ridge_min_points, lie between the two heights,
