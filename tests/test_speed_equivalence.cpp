@@ -1,11 +1,16 @@
-// The matcher's fast row scans (eight rows at a time with AVX2 where the CPU has it, a finiteness
-// check without bounds for the end-point rule) against the rules they stand for: a non-finite x
+// Fast paths against the rules they stand for: the stripe extractor's noise estimate (counted for
+// the small differences alone with AVX2) is the median rule; of the matcher's row scans (eight
+// rows at a time with AVX2 where the CPU has it, a finiteness check without bounds for the
+// end-point rule), a non-finite x
 // anywhere in a segment of any length is the error naming it, and the row-overlap index, which
 // prunes by each segment's x bounds, finds exactly the pairs a test of every pair finds.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <random>
 #include <set>
 #include <string>
@@ -13,6 +18,7 @@
 #include <vector>
 
 #include "stereo/match.hpp"
+#include "stereo/stripes.hpp"
 
 namespace {
 
@@ -112,6 +118,59 @@ TEST(SpeedEquivalence, RowOverlapIndexFindsEveryPairATestOfAllFinds) {
     EXPECT_EQ(by_index, by_test) << "trial " << trial;
     EXPECT_GT(by_test.size(), 0u);
   }
+}
+
+// The noise estimate as stereo/stripes.hpp states it, one difference at a time: the median of
+// |e[x + 1] - e[x]| over every 8th row of e = stripes - ambient (signed), (v + 0.5) / (0.954
+// sqrt 2) for the first v that half the differences do not exceed.
+double NoiseSigmaByRule(const cv::Mat1b& stripes, const cv::Mat1b* ambient) {
+  std::vector<long> histogram(511, 0);
+  long count = 0;
+  for (int y = 0; y < stripes.rows; y += 8) {
+    for (int x = 0; x + 1 < stripes.cols; ++x) {
+      const int e0 = stripes(y, x) - (ambient ? (*ambient)(y, x) : 0);
+      const int e1 = stripes(y, x + 1) - (ambient ? (*ambient)(y, x + 1) : 0);
+      ++histogram[std::abs(e1 - e0)];
+      ++count;
+    }
+  }
+  long seen = 0;
+  for (int v = 0; v < 511; ++v) {
+    seen += histogram[v];
+    if (2 * seen >= count) return (v + 0.5) / (0.954 * std::sqrt(2.0));
+  }
+  return 0.0;
+}
+
+TEST(SpeedEquivalence, NoiseEstimateIsTheMedianRuleOnEveryWidthAndNoiseLevel) {
+  // Widths around the vector blocks (32 differences need 33 pixels), noise whose median step is
+  // small (counted for the small values alone) and large (the full histogram), with an ambient
+  // image and without.
+  std::mt19937 rng(1212);
+  int large = 0;
+  for (int width : {7, 32, 33, 34, 64, 65, 97, 640}) {
+    for (int sigma : {0, 1, 3, 8, 40}) {
+      cv::Mat1b stripes(41, width), ambient(41, width);
+      std::normal_distribution<double> noise(0.0, sigma);
+      std::uniform_int_distribution<int> base(60, 190);
+      const int level = base(rng);
+      for (int y = 0; y < stripes.rows; ++y) {
+        for (int x = 0; x < width; ++x) {
+          stripes(y, x) = cv::saturate_cast<std::uint8_t>(level + noise(rng) + (x % 16 == 0) * 80);
+          ambient(y, x) = cv::saturate_cast<std::uint8_t>(level / 2 + noise(rng));
+        }
+      }
+      for (const bool with_ambient : {true, false}) {
+        const double want = NoiseSigmaByRule(stripes, with_ambient ? &ambient : nullptr);
+        const auto got =
+            stereo::ExtractStripes(stripes, with_ambient ? cv::Mat(ambient) : cv::Mat());
+        ASSERT_TRUE(got.has_value());
+        EXPECT_EQ(got->noise_sigma_dn, want) << "width " << width << " sigma " << sigma;
+        large += want * 0.954 * std::sqrt(2.0) > 8.0;
+      }
+    }
+  }
+  EXPECT_GT(large, 0);  // the full histogram was needed somewhere
 }
 
 }  // namespace
