@@ -1,9 +1,9 @@
 // Fast paths against the rules they stand for: the stripe extractor's noise estimate (counted for
 // the small differences alone with AVX2) is the median rule; of the matcher's row scans (eight
 // rows at a time with AVX2 where the CPU has it, a finiteness check without bounds for the
-// end-point rule), a non-finite x
-// anywhere in a segment of any length is the error naming it, and the row-overlap index, which
-// prunes by each segment's x bounds, finds exactly the pairs a test of every pair finds.
+// end-point rule), a non-finite x anywhere in a segment of any length is the error naming it,
+// and the row-overlap index, which prunes by each segment's x bounds, finds exactly the pairs a
+// test of every pair finds.
 #include <gtest/gtest.h>
 
 #include <cmath>
