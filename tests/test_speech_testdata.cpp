@@ -4,7 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <regex>
+#include <sstream>
+#include <string>
 
 #include "plan/speech_audio.hpp"
 #include "plan/speech_recogniser.hpp"
@@ -59,19 +60,25 @@ TEST(SpeechTestdata, CardsRecordings) {
   ASSERT_TRUE(recogniser);
   auto transcripts = stereo::ReadTextFile(kData / "cards" / "cards.transcription");
   ASSERT_TRUE(transcripts) << transcripts.error().message;
-  const std::regex line(R"(<s>\s*(.*?)\s*</s>\s*\((\w+)\))");
   plan::testing::Score score;
   score.label = "testdata cards";
   std::stringstream lines(*transcripts);
   for (std::string l; std::getline(lines, l);) {
-    std::smatch m;
-    if (!std::regex_search(l, m, line)) continue;
-    auto audio = plan::ReadSpeechWav(kData / "cards" / (m[2].str() + ".wav"));
+    // "<s> ten of clubs </s> (001)" (parsed by hand: std::regex trips g++ 12's
+    // -Wmaybe-uninitialized inside libstdc++ under the ASan preset's -O2, a false positive).
+    std::stringstream tokens(l);
+    std::string token, transcript, id;
+    if (!(tokens >> token) || token != "<s>") continue;
+    while (tokens >> token && token != "</s>")
+      transcript += (transcript.empty() ? "" : " ") + token;
+    if (!(tokens >> id) || id.size() < 3 || id.front() != '(' || id.back() != ')') continue;
+    id = id.substr(1, id.size() - 2);
+    auto audio = plan::ReadSpeechWav(kData / "cards" / (id + ".wav"));
     ASSERT_TRUE(audio) << audio.error().message;
     const plan::Utterance u = recogniser->Decode(audio->samples);
-    std::printf("cards/%s: '%s' (transcript '%s') margin %.2f\n", m[2].str().c_str(),
-                u.best_guess.c_str(), m[1].str().c_str(), u.margin.value_or(0.0));
-    score.Add(m[1].str(), u);
+    std::printf("cards/%s: '%s' (transcript '%s') margin %.2f\n", id.c_str(), u.best_guess.c_str(),
+                transcript.c_str(), u.margin.value_or(0.0));
+    score.Add(transcript, u);
   }
   plan::testing::PrintHeader();
   plan::testing::Print(score);
