@@ -21,6 +21,12 @@ MatchOptions PerceptionMatchOptions() {
   options.penalties = PenaltyRule::kSharedRows;
   options.uniqueness = Uniqueness::kRow;
   options.alpha = {0.6, 0.2, 0.2};
+  // Every elementary band solved exactly: with a band every 8 rows, a band's programme runs on
+  // its first row, where a piece that ends two rows later (a table stripe's piece just above a
+  // small ball) still stands in for the piece that follows it on the band's other rows (the
+  // stripe on the ball), which then earns no vote. Held out, scenes whole 85 -> 87 (9000..),
+  // 81 -> 85 (9200..), 72 -> 79 (9400..); the tuning set 173 -> 175; matching 0.15 -> 0.23 ms.
+  options.ordered_row_step = 1;
   return options;
 }
 
