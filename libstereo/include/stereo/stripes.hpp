@@ -40,9 +40,8 @@ struct StripeExtractionOptions {
   double max_step_px = 1.5;       // largest x change from one row to the next within a segment
   int max_gap_rows = 1;           // rows a segment may miss and still continue
   double strong_factor = 1.6;     // a kept segment has a peak of at least this x threshold
-  int min_length = 5;
-  int smooth_rows = 2;  // x averaged over 2 * smooth_rows + 1 rows (0: raw centres)             //
-                        // rows: shorter segments are dropped
+  int min_length = 5;             // rows: shorter segments are dropped
+  int smooth_rows = 2;            // x averaged over 2 * smooth_rows + 1 rows (0: raw centres)
 
   Expected<void> Validate() const;
 };
