@@ -91,6 +91,27 @@ TEST(RowUniqueness, BothPiecesOfABrokenStripePairWithItsWholeSegment) {
   EXPECT_EQ(row_pairs.size(), 3u);
 }
 
+TEST(RowUniqueness, APieceEndingJustInsideABandDoesNotHideTheNextPiece) {
+  // Left: one stripe, rows 0..99. Right: it in two pieces, rows 0..52 at disparity 50 and
+  // 51..99 at disparity 52 (the stripe on a small object), sharing rows 51 and 52. With a band
+  // every 8 rows, the band starting at row 51 runs its programme there, where the first piece
+  // (the lower penalty) still stands, so the second earns no vote; solving every band pairs
+  // both pieces.
+  const std::vector<StripeSegment> left{Line(0, 100, 300.0)};
+  const std::vector<StripeSegment> right{Line(0, 53, 250.0), Line(51, 49, 248.0)};
+  auto o = Options();
+  o.penalties = PenaltyRule::kSharedRows;
+  o.uniqueness = Uniqueness::kRow;
+  o.ordered_row_step = 8;
+  const auto coarse = stereo::MatchSegments(left, right, o, stereo::Matcher::kOrdered);
+  ASSERT_TRUE(coarse.has_value());
+  EXPECT_EQ(Pairs(*coarse), (std::set<std::pair<int, int>>{{0, 0}}));
+  o.ordered_row_step = 1;
+  const auto exact = stereo::MatchSegments(left, right, o, stereo::Matcher::kOrdered);
+  ASSERT_TRUE(exact.has_value());
+  EXPECT_EQ(Pairs(*exact), (std::set<std::pair<int, int>>{{0, 0}, {0, 1}}));
+}
+
 TEST(RowUniqueness, TwoPartnersOnTheSameRowsAreNeverBothTaken) {
   // Right: two overlapping candidates for one left segment on the same rows: one is taken.
   const std::vector<StripeSegment> left{Line(0, 60, 300.0)};
