@@ -271,10 +271,7 @@ stereo::Expected<std::unique_ptr<Recogniser>> Recogniser::Create(const Recognise
 }
 
 bool Recogniser::Knows(const std::string& word) const {
-  char* phones = ps_lookup_word(decoders_->grammar, word.c_str());
-  if (!phones) return false;
-  ckd_free(phones);
-  return true;
+  return !LookUp(decoders_->grammar, word).empty();
 }
 
 InDictionary Recogniser::Dictionary() const {
