@@ -395,4 +395,79 @@ inline const std::vector<std::string>& InGrammarHeldOut() {
   return kSet;
 }
 
+// A second held-out set, written 2026-12-13 before anything was measured on it, after the first
+// held-out set above had been looked at many times: 30 + 30 new sentences, spoken by the first
+// held-out set's voices and flite rms, which no rejection set used before. Out of grammar: near
+// misses with words the grammar lacks, questions and chatter.
+inline const std::vector<std::string>& InGrammarFreshHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put the book next to the plate",
+      "move the spoon into the box",
+      "bring that here",
+      "carry my cup onto the plate",
+      "place the can there",
+      "set this on the book",
+      "pick up the straw",
+      "pick the bottle up",
+      "take that",
+      "lift the plate",
+      "grasp the spoon",
+      "give me the book",
+      "hand me that",
+      "give the spoon to me",
+      "pour that bottle into the cup",
+      "this is a bottle",
+      "that is a plate",
+      "this is my cup",
+      "that is an orange",
+      "a tumbler is a cup",
+      "a tray is a plate",
+      "a jug is a bottle",
+      "move the box next to the book",
+      "put the straw into my cup",
+      "place this onto the box",
+      "carry the can here",
+      "bring the book there",
+      "set that next to the bottle",
+      "take the straw",
+      "hand me this spoon",
+  };
+  return kSet;
+}
+inline const std::vector<std::string>& OutOfGrammarFreshHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put the towel on the chair",
+      "move the lamp over there",
+      "pick up the newspaper",
+      "give me the salt please",
+      "bring my shoes here",
+      "take the rubbish out",
+      "put that in the sink",
+      "pour some milk into my cup",
+      "hand me the scissors",
+      "place the box on the floor",
+      "what is that",
+      "where is my cup",
+      "can you pick this up",
+      "is this a cup",
+      "how do i turn this on",
+      "which one is mine",
+      "no not that one",
+      "wait a second",
+      "hold on",
+      "never mind",
+      "i think it is raining",
+      "the children are at school",
+      "we had pasta for dinner",
+      "my sister is visiting next week",
+      "the bus was late again",
+      "have you seen my glasses",
+      "open the curtains please",
+      "do not touch that",
+      "lift the heavy box carefully",
+      "put it down gently",
+  };
+  return kSet;
+}
+
 }  // namespace plan::testing
