@@ -42,8 +42,8 @@ target_link_libraries(stereo
 # src/calibrate_ceres.cpp. Built for the project's tools and tests; not installed (the installed
 # package does not depend on Ceres).
 find_package(Ceres 2 REQUIRED)
-add_library(stereo_calib STATIC src/calibrate.cpp src/calibrate_ceres.cpp src/calibrate_outliers.cpp
-  src/calibrate_output.cpp src/chessboard.cpp src/dlt.cpp)
+add_library(stereo_calib STATIC src/calibrate.cpp src/calibrate_ceres.cpp src/calibrate_merit.cpp
+  src/calibrate_outliers.cpp src/calibrate_output.cpp src/chessboard.cpp src/dlt.cpp)
 add_library(stereo::calib ALIAS stereo_calib)
 set_target_properties(stereo_calib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(stereo_calib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

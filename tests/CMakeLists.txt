@@ -72,10 +72,12 @@ hmi_add_test(test_cross_ridges SOURCES test_cross_ridges.cpp LIBS stereo::stereo
 set(HMI_OPENCV_SAMPLE_DIR /usr/share/doc/opencv-doc/examples/data)
 hmi_add_test(test_calibrate SOURCES test_calibrate.cpp
   LIBS stereo::calib stereo::stereo opencv_calib3d opencv_imgcodecs ZLIB::ZLIB)
+hmi_add_test(test_calibrate_synthetic SOURCES test_calibrate_synthetic.cpp
+  LIBS stereo::calib stereo::stereo opencv_calib3d opencv_imgcodecs ZLIB::ZLIB)
 hmi_add_test(test_calibrate_tool SOURCES test_calibrate_tool.cpp
   LIBS stereo::calib stereo::stereo opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json
        ZLIB::ZLIB)
-foreach(suite test_calibrate test_calibrate_tool)
+foreach(suite test_calibrate test_calibrate_synthetic test_calibrate_tool)
   target_compile_definitions(${suite} PRIVATE OPENCV_SAMPLE_DIR="${HMI_OPENCV_SAMPLE_DIR}")
 endforeach()
 target_compile_definitions(test_calibrate_tool PRIVATE STEREO_CALIB="$<TARGET_FILE:stereo-calib>"

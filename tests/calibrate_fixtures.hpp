@@ -130,4 +130,34 @@ struct SyntheticRig {
   }
 };
 
+// Whether a corner's residual (x or y) exceeds the threshold: the Hampel rule, restated here.
+inline bool BeyondThreshold(const Eigen::Vector2d& residual, double threshold_px) {
+  return std::max(std::abs(residual.x()), std::abs(residual.y())) > threshold_px;
+}
+
+// At a settled corner rejection, the corners left out are exactly those whose residual at the
+// final solution exceeds the reported threshold, and the counts add up.
+inline void ExpectRejectionSettledAndConsistent(const stereo::Calibration& c) {
+  EXPECT_TRUE(c.rejection_settled);
+  EXPECT_GT(c.corner_threshold_px, 0.0);
+  int rejected = 0;
+  for (const stereo::ViewFit& f : c.views) {
+    if (f.rejected) continue;
+    for (int side = 0; side < (c.stereo ? 2 : 1); ++side) {
+      const auto& residuals = side ? f.residual_right : f.residual_left;
+      const auto& outlier = side ? f.outlier_right : f.outlier_left;
+      int count = 0;
+      for (std::size_t i = 0; i < residuals.size(); ++i) {
+        const bool out = !outlier.empty() && outlier[i];
+        EXPECT_EQ(out, BeyondThreshold(residuals[i], c.corner_threshold_px))
+            << f.name << " side " << side << " corner " << i;
+        count += out;
+      }
+      EXPECT_EQ(count, side ? f.corners_rejected_right : f.corners_rejected_left) << f.name;
+      rejected += count;
+    }
+  }
+  EXPECT_EQ(rejected, c.corners_rejected);
+}
+
 }  // namespace stereo::testing

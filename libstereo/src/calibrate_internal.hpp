@@ -106,4 +106,29 @@ Expected<void> RefineProjectionMatrix(std::array<double, 12>& P_row_major,
                                       const std::vector<Eigen::Vector3d>& points,
                                       const std::vector<Eigen::Vector2d>& pixels);
 
+// calibrate_merit.cpp: the figures of merit and the derived matrices.
+
+// The camera of the first IntrinsicsCount(lens) numbers of x.
+CameraIntrinsics FromIntrinsics(const Intrinsics& x, LensModel lens);
+
+// Whether corner i is flagged in OUTLIER (a view's flags; empty: none is).
+bool IsOutlier(const std::vector<bool>& outlier, std::size_t i);
+
+// The worst-direction 1-sigma uncertainty (pixels) of the projection at the image centre and the
+// four corners, from the intrinsics' COVARIANCE (IntrinsicsCount square; empty: no result), with
+// the part a rotation of the camera undoes taken out, as in mrcal.
+std::vector<double> ProjectionSigma(const Intrinsics& x, const Eigen::MatrixXd& covariance,
+                                    LensModel lens, cv::Size size);
+
+// The stereo_calib sample's epipolar error (pixels) over the views c did not reject: every
+// corner pair, or (`inliers_only`) those corner rejection kept in both cameras.
+double EpipolarError(const Calibration& c, const std::vector<BoardView>& views, bool inliers_only);
+
+// c's rectification (R1, R2, P1, P2, Q) by cv::stereoRectify.
+void Rectify(Calibration& c);
+
+// c's cameras placed in the world frame WORLD: "camera", a view's name, or empty for the first
+// view kept. An Error names a missing or rejected view.
+Expected<void> PlaceInWorld(Calibration& c, const std::string& world);
+
 }  // namespace stereo::internal
