@@ -34,8 +34,9 @@ struct Typed {
 // Every corpus sentence (each command form once) is in the bundled knowledge base's grammar.
 TEST(SpeechGrammar, EveryCommandFormIsASentence) {
   const Typed typed(LoadBundled());
-  for (const auto* set : {&plan::testing::CommandCorpus(), &plan::testing::InGrammarTuning(),
-                          &plan::testing::InGrammarHeldOut()}) {
+  for (const auto* set :
+       {&plan::testing::CommandCorpus(), &plan::testing::InGrammarTuning(),
+        &plan::testing::InGrammarHeldOut(), &plan::testing::InGrammarFreshHeldOut()}) {
     for (const std::string& s : *set) EXPECT_TRUE(typed.Say(s).understood) << s;
   }
 }
@@ -45,7 +46,8 @@ TEST(SpeechGrammar, EveryCommandFormIsASentence) {
 TEST(SpeechGrammar, OutOfGrammarSentencesAreNotSentences) {
   const Typed typed(LoadBundled());
   for (const auto* set :
-       {&plan::testing::OutOfGrammarTuning(), &plan::testing::OutOfGrammarHeldOut()}) {
+       {&plan::testing::OutOfGrammarTuning(), &plan::testing::OutOfGrammarHeldOut(),
+        &plan::testing::OutOfGrammarFreshHeldOut()}) {
     for (const std::string& s : *set) {
       const plan::Utterance u = typed.Say(s);
       EXPECT_FALSE(u.understood) << s;
