@@ -4,6 +4,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "stripe_scan.hpp"
+
 namespace stereo {
 namespace {
 
@@ -68,7 +70,12 @@ Expected<StripeExtraction> ExtractCrossRidges(const cv::Mat& image,
   }
   cv::Mat grey = image, transposed;
   if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  cv::transpose(grey, transposed);
+  if (const stripe_scan::TransposeFunction transpose = stripe_scan::SelectTranspose()) {
+    transposed.create(grey.cols, grey.rows, CV_8UC1);
+    transpose(grey.data, grey.step, grey.rows, grey.cols, transposed.data, transposed.step);
+  } else {
+    cv::transpose(grey, transposed);
+  }
   auto found = ExtractStripes(transposed, cv::Mat(), options);
   if (!found) return found.error();
   // A line stands out on both sides; the edge of a bright face (a box's top against the table)

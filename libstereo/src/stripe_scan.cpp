@@ -53,6 +53,13 @@ SmallStepsFunction SelectSmallSteps() {
   return nullptr;
 }
 
+TransposeFunction SelectTranspose() {
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &TransposeAvx2;
+#endif
+  return nullptr;
+}
+
 ScanRowFunction SelectScanRow() {
 #if defined(HMI_STRIPE_SCAN_AVX2)
   if (__builtin_cpu_supports("avx2")) return &ScanRowAvx2;

@@ -43,6 +43,17 @@ std::int64_t SmallStepsAvx2(const std::uint8_t* stripes, std::size_t stripes_ste
 #endif
 SmallStepsFunction SelectSmallSteps();
 
+// The transpose of a rows x cols 8-bit image (steps are bytes per row): dst row x is src column
+// x, for the cross ridges (stereo/perception.hpp). Null where the CPU has no vector version (the
+// caller then uses cv::transpose, which gives the same bytes).
+using TransposeFunction = void (*)(const std::uint8_t* src, std::size_t src_step, int rows,
+                                   int cols, std::uint8_t* dst, std::size_t dst_step);
+#if defined(HMI_STRIPE_SCAN_AVX2)
+void TransposeAvx2(const std::uint8_t* src, std::size_t src_step, int rows, int cols,
+                   std::uint8_t* dst, std::size_t dst_step);
+#endif
+TransposeFunction SelectTranspose();
+
 // The scalar rule for x in [from, to), for rows too short for one vector.
 inline int ScanScalar(const std::uint8_t* d, int from, int to, int radius, std::uint8_t threshold,
                       std::int32_t* xs, int count) {

@@ -117,3 +117,58 @@ std::int64_t SmallStepsAvx2(const std::uint8_t* stripes, std::size_t stripes_ste
 }
 
 }  // namespace stereo::stripe_scan
+
+namespace stereo::stripe_scan {
+
+// Blocks of 16 x 16 pixels, transposed in registers by four rounds of interleaving (bytes, then
+// pairs, quadruples and octets of rows); the pixels of a partial block at the right or bottom
+// edge one at a time.
+void TransposeAvx2(const std::uint8_t* src, std::size_t src_step, int rows, int cols,
+                   std::uint8_t* dst, std::size_t dst_step) {
+  const int full_rows = rows / 16 * 16, full_cols = cols / 16 * 16;
+  for (int y0 = 0; y0 < full_rows; y0 += 16) {
+    for (int x0 = 0; x0 < full_cols; x0 += 16) {
+      __m128i r[16];
+      for (int i = 0; i < 16; ++i) {
+        r[i] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(
+            src + static_cast<std::size_t>(y0 + i) * src_step + x0));
+      }
+      // a[2k]: columns 0..7 of rows 2k, 2k + 1 (a 16-bit unit a column); a[2k + 1]: 8..15.
+      __m128i a[16];
+      for (int k = 0; k < 8; ++k) {
+        a[2 * k] = _mm_unpacklo_epi8(r[2 * k], r[2 * k + 1]);
+        a[2 * k + 1] = _mm_unpackhi_epi8(r[2 * k], r[2 * k + 1]);
+      }
+      // b[4g + q]: columns 4q .. 4q + 3 of rows 4g .. 4g + 3 (a 32-bit unit a column).
+      __m128i b[16];
+      for (int g = 0; g < 4; ++g) {
+        b[4 * g + 0] = _mm_unpacklo_epi16(a[4 * g], a[4 * g + 2]);
+        b[4 * g + 1] = _mm_unpackhi_epi16(a[4 * g], a[4 * g + 2]);
+        b[4 * g + 2] = _mm_unpacklo_epi16(a[4 * g + 1], a[4 * g + 3]);
+        b[4 * g + 3] = _mm_unpackhi_epi16(a[4 * g + 1], a[4 * g + 3]);
+      }
+      // c[8h + m]: columns 2m, 2m + 1 of rows 8h .. 8h + 7 (a 64-bit unit a column).
+      __m128i c[16];
+      for (int h = 0; h < 2; ++h) {
+        for (int q = 0; q < 4; ++q) {
+          c[8 * h + 2 * q] = _mm_unpacklo_epi32(b[8 * h + q], b[8 * h + 4 + q]);
+          c[8 * h + 2 * q + 1] = _mm_unpackhi_epi32(b[8 * h + q], b[8 * h + 4 + q]);
+        }
+      }
+      for (int m = 0; m < 8; ++m) {
+        std::uint8_t* out = dst + static_cast<std::size_t>(x0 + 2 * m) * dst_step + y0;
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_unpacklo_epi64(c[m], c[8 + m]));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + dst_step),
+                         _mm_unpackhi_epi64(c[m], c[8 + m]));
+      }
+    }
+  }
+  for (int y = 0; y < rows; ++y) {
+    const std::uint8_t* row = src + static_cast<std::size_t>(y) * src_step;
+    for (int x = y < full_rows ? full_cols : 0; x < cols; ++x) {
+      dst[static_cast<std::size_t>(x) * dst_step + y] = row[x];
+    }
+  }
+}
+
+}  // namespace stereo::stripe_scan
