@@ -470,4 +470,79 @@ inline const std::vector<std::string>& OutOfGrammarFreshHeldOut() {
   return kSet;
 }
 
+// A third held-out set, written 2026-12-13 before anything was measured on it, after the second
+// had been measured once (docs/speech.md, third round): 30 + 30 new sentences for the same four
+// voices; out of grammar: 20 near misses (a command with a word or two the grammar lacks), which
+// the second set showed to be the hardest kind, and 10 questions and chatter.
+inline const std::vector<std::string>& InGrammarThirdHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put my cup on the book",
+      "put the plate into the box",
+      "move the can onto the book",
+      "move that there",
+      "bring this next to the plate",
+      "carry the spoon next to the box",
+      "place the bottle here",
+      "set the plate on the book",
+      "pick up my cup",
+      "pick up the can",
+      "pick the plate up",
+      "pick that bottle up",
+      "take the book",
+      "take this spoon",
+      "lift my cup",
+      "grasp the straw",
+      "give me the bottle",
+      "give me this",
+      "hand me the plate",
+      "give the can to me",
+      "pour the bottle into that cup",
+      "pour this can in my cup",
+      "this is a box",
+      "that is a straw",
+      "this is an apple",
+      "a knife is a spoon",
+      "a kettle is a bottle",
+      "a pan is a plate",
+      "a vase is a bottle",
+      "that is a bowl",
+  };
+  return kSet;
+}
+inline const std::vector<std::string>& OutOfGrammarThirdHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put the cup in the cupboard",
+      "move the plate to the kitchen",
+      "bring me my glasses",
+      "pick up the towel",
+      "take the knife away",
+      "give me the bread",
+      "hand me the pepper",
+      "put the book under the box",
+      "place the bottle behind the box",
+      "carry the plate to the table",
+      "set the cup down here",
+      "pour the water into my cup",
+      "lift the basket",
+      "grab the bottle",
+      "put this straw in the bag",
+      "move my cup to the left",
+      "give the spoon to my wife",
+      "pick up those",
+      "put them there",
+      "this is my coffee",
+      "what is in the box",
+      "is that my cup",
+      "where did you put the spoon",
+      "can i have a drink",
+      "not that one the other one",
+      "good night",
+      "see you later",
+      "i am hungry",
+      "the phone is ringing",
+      "let me think about it",
+  };
+  return kSet;
+}
+
 }  // namespace plan::testing

@@ -36,7 +36,8 @@ TEST(SpeechGrammar, EveryCommandFormIsASentence) {
   const Typed typed(LoadBundled());
   for (const auto* set :
        {&plan::testing::CommandCorpus(), &plan::testing::InGrammarTuning(),
-        &plan::testing::InGrammarHeldOut(), &plan::testing::InGrammarFreshHeldOut()}) {
+        &plan::testing::InGrammarHeldOut(), &plan::testing::InGrammarFreshHeldOut(),
+        &plan::testing::InGrammarThirdHeldOut()}) {
     for (const std::string& s : *set) EXPECT_TRUE(typed.Say(s).understood) << s;
   }
 }
@@ -47,7 +48,7 @@ TEST(SpeechGrammar, OutOfGrammarSentencesAreNotSentences) {
   const Typed typed(LoadBundled());
   for (const auto* set :
        {&plan::testing::OutOfGrammarTuning(), &plan::testing::OutOfGrammarHeldOut(),
-        &plan::testing::OutOfGrammarFreshHeldOut()}) {
+        &plan::testing::OutOfGrammarFreshHeldOut(), &plan::testing::OutOfGrammarThirdHeldOut()}) {
     for (const std::string& s : *set) {
       const plan::Utterance u = typed.Say(s);
       EXPECT_FALSE(u.understood) << s;
