@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <opencv2/core/hal/intrin.hpp>
@@ -250,13 +251,17 @@ class Finisher {
 };
 
 // A segment under construction, in the active list (sorted by x): its last x and row, first row,
-// last chunk and strongest peak, so that the walk over a row touches nothing else.
+// last chunk, and whether one of its peaks is strong (see ExtractStripes; the only use of its
+// strongest peak), so that the walk over a row touches nothing else. 16 bytes, one vector move.
 struct ActiveEntry {
   float x;
   int last_y;
   int first_y;
-  int chunk;
-  float max_peak;
+  int chunk_and_strong;  // 2 chunk + strong
+
+  static int Pack(int chunk, bool strong) { return 2 * chunk + static_cast<int>(strong); }
+  int chunk() const { return chunk_and_strong >> 1; }
+  bool strong() const { return (chunk_and_strong & 1) != 0; }
 };
 
 // What one row's walk reads and writes (see ExtractStripes).
@@ -270,7 +275,7 @@ struct RowWalk {
   ActiveEntry* ended;  // segments that end here (room for active_count + 1), for the caller
   float step;
   int max_gap;
-  int min_length;  // a segment is kept when it is this long and its strongest peak ...
+  int min_length;  // a segment is kept when it is this long and one of its peaks is ...
   float strong;    // ... at least this (see ExtractStripes)
 };
 
@@ -311,18 +316,19 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
   // branch predictor could learn. Each of the three places is written, and the one that counts
   // advances. A segment that ends and is not kept (most are short chains of noise peaks) gives
   // its chunk back at once when it has one; the others are the caller's.
+  const int short_span = std::min(min_length - 1, kChunkRows);
   auto pass_over_if = [&](bool pass) {
     const ActiveEntry& e = *a;
     const bool stays = y - e.last_y <= max_gap;
     const int span = e.last_y - e.first_y;
     // (& and |, not && and ||, which would branch.)
-    const bool dropped = (!stays) & ((span < std::min(min_length - 1, kChunkRows)) |
-                                     ((span < kChunkRows) & (e.max_peak < strong)));
-    *out = e;
+    const bool dropped = (!stays) & ((span < short_span) | ((span < kChunkRows) & (!e.strong())));
+    // Whole entries copied (one vector move each), not field by field.
+    std::memcpy(static_cast<void*>(out), a, sizeof(ActiveEntry));
     out += pass & stays;
-    free[free_count] = e.chunk;
+    free[free_count] = e.chunk();
     free_count += pass & dropped;
-    *ended = e;
+    std::memcpy(static_cast<void*>(ended), a, sizeof(ActiveEntry));
     ended += pass & (!stays) & (!dropped);
     a += pass;
   };
@@ -341,7 +347,7 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
     if (distance <= step && !(std::abs(peak[1].x - a->x) < distance)) {
       // Continue segment a, filling a gap by linear interpolation.
       const ActiveEntry& e = *a++;
-      int chunk = e.chunk;
+      int chunk = e.chunk();
       if (e.last_y + 1 < y) [[unlikely]] {
         const float last_x = e.x;
         const int last_y = e.last_y;
@@ -356,12 +362,12 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
       if (i % kChunkRows == 0) [[unlikely]]
         chunk = new_chunk(chunk);
       *record(chunk, i) = {px, height_dn};
-      *out++ = {px, y, e.first_y, chunk, std::max(e.max_peak, height_dn)};
+      *out++ = {px, y, e.first_y, ActiveEntry::Pack(chunk, e.strong() | (height_dn >= strong))};
     } else {
       // A new segment (also a peak whose segment goes to a nearer peak).
       const int chunk = new_chunk(-1);
       *record(chunk, 0) = {px, height_dn};
-      *out++ = {px, y, y, chunk, height_dn};
+      *out++ = {px, y, y, ActiveEntry::Pack(chunk, height_dn >= strong)};
     }
   }
   while (a != a_end) pass_over_if(true);
@@ -436,7 +442,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   // sorted by x, in an array that ends in two +infinity sentinels, so that the walk below needs
   // no bounds checks.
   constexpr float kFar = std::numeric_limits<float>::infinity();
-  constexpr ActiveEntry kSentinel = {kFar, 0, 0, 0, 0.0f};
+  constexpr ActiveEntry kSentinel = {kFar, 0, 0, 0};
   Buffer<ActiveEntry> active(peaks.size() + 2), next(peaks.size() + 2), ended(peaks.size());
   active.data()[0] = active.data()[1] = kSentinel;
   std::size_t active_count = 0;
@@ -446,7 +452,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   // of noise peaks rarely do.
   const auto strong = static_cast<float>(options.strong_factor * result.threshold_dn);
   auto keeps = [&](const ActiveEntry& e) {
-    return e.last_y - e.first_y >= options.min_length - 1 && !(e.max_peak < strong);
+    return e.last_y - e.first_y >= options.min_length - 1 && e.strong();
   };
 
   const auto step = static_cast<float>(options.max_step_px);
@@ -480,9 +486,9 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     for (std::size_t k = 0; k < ended_count; ++k) {
       const ActiveEntry& e = ended[k];
       if (keeps(e)) {
-        finisher.Finish(e.first_y, e.last_y, e.chunk, pool);
+        finisher.Finish(e.first_y, e.last_y, e.chunk(), pool);
       } else {
-        FreeChunks(pool, e.chunk);
+        FreeChunks(pool, e.chunk());
       }
     }
     next.data()[out] = next.data()[out + 1] = kSentinel;
@@ -491,7 +497,7 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   }
   for (std::size_t j = 0; j < active_count; ++j) {
     const ActiveEntry& e = active[j];
-    if (keeps(e)) finisher.Finish(e.first_y, e.last_y, e.chunk, pool);
+    if (keeps(e)) finisher.Finish(e.first_y, e.last_y, e.chunk(), pool);
   }
 
   std::vector<StripeSegment>& done = finisher.done();
