@@ -1,7 +1,8 @@
 // Segmentation mechanics on point sets made by hand: table points removed, separate objects
-// apart, a yawed box's footprint rectangle, small clusters dropped, bad options refused; thin
-// objects below the table band found from a noisy table and not invented from noise alone; a
-// ridge of the ambient images lying on the table made a thin object.
+// apart (also two in a row along the stripes, closer than the cluster radius), a yawed box's
+// footprint rectangle, small clusters dropped, bad options refused; thin objects below the table
+// band found from a noisy table and not invented from noise alone; a ridge of the ambient images
+// lying on the table made a thin object.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -54,6 +55,37 @@ TEST(Segmentation, SeparatesObjectsAndFitsTheirFootprints) {
   EXPECT_LT(std::abs(yaw_error), 1.0 * std::numbers::pi / 180);
   EXPECT_NEAR(s->blobs[1].height, 0.05, 1e-9);
   EXPECT_GE(s->blobs[1].footprint_hull.size(), 4u);
+}
+
+TEST(Segmentation, ObjectsInARowAlongTheStripesStayApart) {
+  // Two box tops 2 cm apart, closer than cluster_radius_m: one behind the other along the
+  // stripes (which run along world Y here) they are two blobs, since no point of one lies side
+  // by side with a point of the other; plain Euclidean clustering joins them. Side by side across
+  // the stripes, 2 cm apart, they are one blob either way: the rule is about the stripes'
+  // direction only.
+  std::vector<stereo::StripePolyline> in_a_row;
+  AddBoxTop(in_a_row, {0.40, 0.00}, 0.0, {0.08, 0.06}, 0.05);
+  AddBoxTop(in_a_row, {0.40, 0.08}, 0.0, {0.08, 0.06}, 0.05);
+  stereo::SegmentationOptions options;
+  const auto apart = stereo::SegmentObjects(in_a_row, options);
+  ASSERT_TRUE(apart.has_value());
+  ASSERT_EQ(apart->blobs.size(), 2u);
+  for (const stereo::Blob& b : apart->blobs) {
+    EXPECT_NEAR(std::max(b.size.x(), b.size.y()), 0.08, 0.005);
+    EXPECT_NEAR(std::min(b.size.x(), b.size.y()), 0.06, 0.005);
+  }
+  stereo::SegmentationOptions euclidean = options;
+  euclidean.cluster_max_along_stripe_m = 0.0;
+  const auto joined = stereo::SegmentObjects(in_a_row, euclidean);
+  ASSERT_TRUE(joined.has_value());
+  EXPECT_EQ(joined->blobs.size(), 1u);
+
+  std::vector<stereo::StripePolyline> side_by_side;
+  AddBoxTop(side_by_side, {0.40, 0.00}, 0.0, {0.06, 0.08}, 0.05);
+  AddBoxTop(side_by_side, {0.48, 0.00}, 0.0, {0.06, 0.08}, 0.05);
+  const auto across = stereo::SegmentObjects(side_by_side, options);
+  ASSERT_TRUE(across.has_value());
+  EXPECT_EQ(across->blobs.size(), 1u);
 }
 
 TEST(Segmentation, DropsSmallClustersAndOutliers) {
@@ -131,8 +163,8 @@ TEST(Segmentation, ABlobNeedsTwoStripesAndASmallOneMustBeWide) {
 }
 
 TEST(Segmentation, BadOptionsAreRefused) {
-  // A zero radius, a NaN table height, a negative row step or a NaN width is an Error naming
-  // the option.
+  // A zero radius, a NaN table height, a negative row step, a NaN width or a negative
+  // along-stripe offset is an Error naming the option.
   stereo::SegmentationOptions bad;
   bad.cluster_radius_m = 0.0;
   const auto a = stereo::SegmentObjects({}, bad);
@@ -149,6 +181,11 @@ TEST(Segmentation, BadOptionsAreRefused) {
   bad = {};
   bad.min_width_m = std::nan("");
   EXPECT_FALSE(stereo::SegmentObjects({}, bad).has_value());
+  bad = {};
+  bad.cluster_max_along_stripe_m = -0.001;
+  const auto c = stereo::SegmentObjects({}, bad);
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(c.error().message.find("cluster_max_along_stripe_m"), std::string::npos);
   EXPECT_TRUE(stereo::SegmentObjects({}, {}).has_value());  // no points: no blobs, no error
 }
 

@@ -63,7 +63,8 @@ namespace segmentation_internal {
 
 // See segmentation_internal.hpp.
 std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
-                         const std::vector<int>& previous, double r) {
+                         const std::vector<int>& previous, double r,
+                         std::span<const Eigen::Vector3d> tangents, double max_along) {
   const int n = static_cast<int>(points.size());
   if (n == 0) return {};
   const double side = r / std::sqrt(3.0), r2 = r * r;
@@ -141,13 +142,6 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
   }
   const int cells = static_cast<int>(begin.size());
   begin.push_back(n);
-
-  UnionFind sets(cells);
-  for (int i = 0; i < n; ++i) {
-    if (previous[i] >= 0 && (points[i] - points[previous[i]]).squaredNorm() < r2) {
-      sets.Join(cell_of[i], cell_of[previous[i]]);
-    }
-  }
   const std::vector<Eigen::Vector3i> offsets = NeighbourOffsets(side, r2);
   // The offsets as runs along z (the dense index's fastest axis): for each (dx, dy), the step
   // to its lowest dz and how many consecutive dz follow (at most 5), in the offsets' order.
@@ -200,6 +194,65 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
     }
     return count;
   };
+  if (!tangents.empty()) {
+    // Point by point (see the header). A cell's points are in point order, so that a chain of
+    // one polyline's consecutive points, all joined already (a cell is narrower than r), is a
+    // range of it: a group. Groups are compared while they are apart, and one pair side by side
+    // joins them.
+    UnionFind joined(n);
+    for (int i = 0; i < n; ++i) {
+      if (previous[i] >= 0 && (points[i] - points[previous[i]]).squaredNorm() < r2) {
+        joined.Join(i, previous[i]);
+      }
+    }
+    std::vector<int>
+        group_begin;  // cell c's groups: group_begin[cell_group[c] .. cell_group[c + 1])
+    std::vector<int> cell_group(static_cast<std::size_t>(cells) + 1);
+    group_begin.reserve(static_cast<std::size_t>(cells) + 1);
+    for (int c = 0; c < cells; ++c) {
+      cell_group[c] = static_cast<int>(group_begin.size());
+      for (int k = begin[c]; k < begin[c + 1]; ++k) {
+        if (k == begin[c] || previous[sorted[k]] != sorted[k - 1]) group_begin.push_back(k);
+      }
+    }
+    cell_group[cells] = static_cast<int>(group_begin.size());
+    group_begin.push_back(n);
+    auto side_by_side = [&](int a, int b) {
+      const Eigen::Vector3d d = points[b] - points[a];
+      return d.squaredNorm() < r2 && std::abs(d.dot(tangents[a])) <= max_along &&
+             std::abs(d.dot(tangents[b])) <= max_along;
+    };
+    auto compare = [&](int g, int h) {
+      if (joined.Find(sorted[group_begin[g]]) == joined.Find(sorted[group_begin[h]])) return;
+      for (int a = group_begin[g]; a < group_begin[g + 1]; ++a) {
+        for (int b = group_begin[h]; b < group_begin[h + 1]; ++b) {
+          if (side_by_side(sorted[a], sorted[b])) {
+            joined.Join(sorted[a], sorted[b]);
+            return;
+          }
+        }
+      }
+    };
+    for (int c = 0; c < cells; ++c) {
+      const int count = list_neighbours(c);
+      for (int g = cell_group[c]; g < cell_group[c + 1]; ++g) {
+        for (int h = g + 1; h < cell_group[c + 1]; ++h) compare(g, h);
+        for (int k = 0; k < count; ++k) {
+          const int other = neighbours[k];
+          for (int h = cell_group[other]; h < cell_group[other + 1]; ++h) compare(g, h);
+        }
+      }
+    }
+    std::vector<int> representative(n);
+    for (int i = 0; i < n; ++i) representative[i] = joined.Find(i);
+    return representative;
+  }
+  UnionFind sets(cells);
+  for (int i = 0; i < n; ++i) {
+    if (previous[i] >= 0 && (points[i] - points[previous[i]]).squaredNorm() < r2) {
+      sets.Join(cell_of[i], cell_of[previous[i]]);
+    }
+  }
   for (int c = 0; c < cells; ++c) {
     int root = sets.Find(c);
     const int count = list_neighbours(c);
@@ -310,6 +363,8 @@ Expected<void> SegmentationOptions::Validate() const {
     return Unexpected("above_table_m must be in [0, 1) metres");
   if (!(cluster_radius_m > 0.0 && cluster_radius_m < 1.0))
     return Unexpected("cluster_radius_m must be in (0, 1) metres");
+  if (!(cluster_max_along_stripe_m >= 0.0 && cluster_max_along_stripe_m < 1.0))
+    return Unexpected("cluster_max_along_stripe_m must be in [0, 1) metres (0: Euclidean)");
   if (!(max_range_m > 0.0)) return Unexpected("max_range_m must be > 0");
   // Grid cells (side cluster_radius_m / sqrt(3)) are numbered in 21 bits per axis.
   if (!(max_range_m * std::sqrt(3.0) / cluster_radius_m < (1 << 20))) {
@@ -412,7 +467,26 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   }
   out.labels.assign(flat, -1);
   const int n = static_cast<int>(points.size());
-  const std::vector<int> root = Cluster(points, previous, options.cluster_radius_m);
+  std::vector<Eigen::Vector3d> tangents;
+  if (options.cluster_max_along_stripe_m > 0.0) {
+    // Each point's direction along its polyline: to the point two rows on from the point two
+    // rows back (fewer at a break).
+    std::vector<int> next(n, -1);
+    for (int i = 0; i < n; ++i) {
+      if (previous[i] >= 0) next[previous[i]] = i;
+    }
+    tangents.assign(n, Eigen::Vector3d::Zero());
+    for (int i = 0; i < n; ++i) {
+      int back = i, on = i;
+      for (int k = 0; k < 2 && previous[back] >= 0; ++k) back = previous[back];
+      for (int k = 0; k < 2 && next[on] >= 0; ++k) on = next[on];
+      const Eigen::Vector3d d = points[on] - points[back];
+      const double length = d.norm();
+      if (length > 0.0) tangents[i] = d / length;
+    }
+  }
+  const std::vector<int> root = Cluster(points, previous, options.cluster_radius_m, tangents,
+                                        options.cluster_max_along_stripe_m);
   // Members of each cluster, by representative (a cell number below n), in point order: a
   // counting sort into one list.
   std::vector<int> first(static_cast<std::size_t>(n) + 1, 0);

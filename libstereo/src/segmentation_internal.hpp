@@ -19,8 +19,13 @@ namespace stereo::segmentation_internal {
 // into them by a radix sort (x, then y, then z, then point order); when the box is too large for
 // that, from a sorted list of packed cell keys, which orders cells and points the same way.
 // Returns, for each point, its cluster's representative. |p| / (r / sqrt(3)) < 2^20.
+// With `tangents` (a unit vector per point along its stripe, or zero where it has none), two
+// points closer than r are joined only when side by side: the offset from one to the other is at
+// most max_along along each one's tangent (SegmentationOptions::cluster_max_along_stripe_m). A
+// cell's points are then no longer joined without a test; consecutive points of one polyline are.
 std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
-                         const std::vector<int>& previous, double r);
+                         const std::vector<int>& previous, double r,
+                         std::span<const Eigen::Vector3d> tangents = {}, double max_along = 0.0);
 
 // A blob from its points (indices into `points`): the smallest rectangle around the footprint
 // (the smallest around its convex hull) gives the yaw and size, the highest point the height.

@@ -56,6 +56,10 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
   app.add_option("--cluster-radius", o.segmentation.cluster_radius_m,
                  "two points closer than this are one object, metres")
       ->capture_default_str();
+  app.add_option("--max-along-stripe", o.segmentation.cluster_max_along_stripe_m,
+                 "points of different stripes are joined only this far apart along their "
+                 "stripes (side by side), metres; 0: Euclidean clustering")
+      ->capture_default_str();
   app.add_option("--min-points", o.segmentation.min_points, "smallest blob, points")
       ->capture_default_str();
   app.add_option("--min-points-wide", o.segmentation.min_points_wide,

@@ -43,6 +43,15 @@ struct SegmentationOptions {
   // side of a cylinder 1.3 m away), or an object falls apart stripe by stripe. On the
   // 100-scene tuning set 3.5 cm splits 5 objects of 458 and merges 10, against 25 and 7 at 3 cm.
   double cluster_radius_m = 0.035;
+  // Two points of different stripes (or of one stripe's pieces either side of a gap) are joined
+  // only when side by side: the offset from one to the other along each one's stripe (the 3D
+  // direction of its polyline over 2 rows either way) is at most this. Neighbouring stripes on
+  // one surface run side by side; two objects in a row along the stripes, or a tall object in
+  // front of another, come within cluster_radius_m only end to end or across a corner, and stay
+  // apart. 0: plain Euclidean clustering (the paper's). Chosen on the tuning set (seeds
+  // 5000..5199): every value from 2 to 10 mm gave the same 179 scenes whole (175 at 0); 6 mm is the
+  // middle.
+  double cluster_max_along_stripe_m = 0.006;
   double max_range_m = 3.0;  // points farther from the origin are dropped as outliers
   int min_points = 40;       // smaller clusters are noise, unless ...
   // ... they have at least min_points_wide points and a footprint at least min_width_m across
