@@ -130,9 +130,14 @@ int PeakCentres(const std::uint8_t* d, const std::uint8_t* raw, int width, const
     if (raw[x] == 255 || d[x + 1] == c) [[unlikely]] {
       centre = PlateauCentre(d, raw, width, x, end);
     } else {
-      // d[x - 1] < c > d[x + 1], so the log-parabola's curvature is negative.
+      // d[x - 1] < c > d[x + 1], so the log-parabola's curvature is negative, at least
+      // 2 ln(256 / 255) in size: the offset is finite, and the clamp to [-0.5, 0.5] is
+      // std::clamp's, written in the form of the CPU's max and min (which differs from
+      // std::clamp's for NaN only) so that it costs fewer instructions and branches.
       const float a = ln[d[x - 1]], b = ln[c], e = ln[d[x + 1]];
-      centre = static_cast<float>(x) + std::clamp(0.5f * (a - e) / (a - 2.0f * b + e), -0.5f, 0.5f);
+      const float offset = 0.5f * (a - e) / (a - 2.0f * b + e);
+      const float at_least = offset > -0.5f ? offset : -0.5f;
+      centre = static_cast<float>(x) + (at_least < 0.5f ? at_least : 0.5f);
     }
     last_end = end;
     peaks[count++] = {centre, static_cast<float>(c)};
