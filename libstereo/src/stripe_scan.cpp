@@ -6,19 +6,23 @@
 namespace stereo::stripe_scan {
 
 int ScanRowPortable(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
-                    std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs) {
+                    std::uint8_t threshold, std::uint8_t* d_out, std::int32_t* xs) {
   int x = 0;
+  const std::uint8_t* d = d_out;
   if (ambient == nullptr) {
-    std::copy(stripes, stripes + width, d);
+    d = stripes;  // read in place
+    if (d_out != nullptr) std::copy(stripes, stripes + width, d_out);
   } else {
 #if CV_SIMD128
     // u8 subtraction saturates at 0; the last block overlaps the one before it.
     for (; x < width && width >= 16; x += 16) {
       x = std::min(x, width - 16);
-      cv::v_store(d + x, cv::v_load(stripes + x) - cv::v_load(ambient + x));
+      cv::v_store(d_out + x, cv::v_load(stripes + x) - cv::v_load(ambient + x));
     }
 #endif
-    for (; x < width; ++x) d[x] = static_cast<std::uint8_t>(std::max(stripes[x] - ambient[x], 0));
+    for (; x < width; ++x) {
+      d_out[x] = static_cast<std::uint8_t>(std::max(stripes[x] - ambient[x], 0));
+    }
   }
   const int lo = std::max(1, radius), hi = width - std::max(1, radius);
   int count = 0;
@@ -58,6 +62,13 @@ TransposeFunction SelectTranspose() {
   if (__builtin_cpu_supports("avx2")) return &TransposeAvx2;
 #endif
   return nullptr;
+}
+
+ScanRowFunction SelectScanSparseRow() {
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &ScanSparseRowAvx2;
+#endif
+  return &ScanRowPortable;
 }
 
 ScanRowFunction SelectScanRow() {

@@ -12,7 +12,7 @@ namespace stereo::stripe_scan {
 // Writes d[0 .. width) and the candidates' x, increasing, into `xs` (room for width + 1
 // entries); returns how many. A candidate x in [max(1, radius), width - max(1, radius)) rises above
 // d[x - 1], is not below d[x + 1], and stands `threshold` above min(d[x - radius], d[x + radius]).
-// `ambient` may be null.
+// `ambient` may be null, and then `d` too: d is the stripe row itself, which is read in place.
 using ScanRowFunction = int (*)(const std::uint8_t* stripes, const std::uint8_t* ambient, int width,
                                 int radius, std::uint8_t threshold, std::uint8_t* d,
                                 std::int32_t* xs);
@@ -22,10 +22,16 @@ int ScanRowPortable(const std::uint8_t* stripes, const std::uint8_t* ambient, in
 #if defined(HMI_STRIPE_SCAN_AVX2)
 int ScanRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
                 std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs);
+// The same candidates, the bits of 64 pixels listed at a time: fewer instructions where a row
+// holds fewer than about one candidate in 32 pixels (the ambient images' ridges), more branches
+// where it holds more (the stripes).
+int ScanSparseRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int width,
+                      int radius, std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs);
 #endif
 
-// The fastest version this CPU runs.
+// The fastest version this CPU runs, for rows of stripes and for sparse rows.
 ScanRowFunction SelectScanRow();
+ScanRowFunction SelectScanSparseRow();
 
 // The noise estimate's histogram of |e[x + 1] - e[x]| over rows 0, row_step, 2 row_step, ... of
 // the signed difference e = stripes - ambient (or stripes alone, `ambient` null; steps are bytes
@@ -65,9 +71,9 @@ inline int ScanScalar(const std::uint8_t* d, int from, int to, int radius, std::
   return count;
 }
 
-// Appends x + i for every set bit i of `bits` (at most 32 bits); the first two without a branch
-// on their count (most blocks of 16 or 32 pixels hold zero, one or two stripe peaks). `xs` needs
-// room for one entry more than it receives.
+// Appends x + i for every set bit i of `bits`; the first two without a branch on their count
+// (most blocks of 16 or 32 pixels hold zero, one or two stripe peaks, and most blocks of 64
+// pixels of a sparse row at most two). `xs` needs room for one entry more than it receives.
 inline int AppendBits(std::uint64_t bits, int x, std::int32_t* xs, int count) {
   constexpr std::uint64_t kSentinel = std::uint64_t{1} << 63;
   xs[count] = x + __builtin_ctzll(bits | kSentinel);

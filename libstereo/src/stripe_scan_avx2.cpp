@@ -8,22 +8,30 @@
 
 namespace stereo::stripe_scan {
 
-int ScanRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
-                std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs) {
+namespace {
+
+// kSparse: the bits of two blocks listed together (see ScanSparseRowAvx2).
+template <bool kSparse>
+int ScanRow(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
+            std::uint8_t threshold, std::uint8_t* d_out, std::int32_t* xs) {
   auto load = [](const std::uint8_t* p) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
   };
   int x = 0;
+  const std::uint8_t* d = d_out;
   if (ambient == nullptr) {
-    std::copy(stripes, stripes + width, d);
+    d = stripes;  // read in place
+    if (d_out != nullptr) std::copy(stripes, stripes + width, d_out);
   } else {
     // The last block overlaps the one before it.
     for (; x < width && width >= 32; x += 32) {
       x = std::min(x, width - 32);
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + x),
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d_out + x),
                           _mm256_subs_epu8(load(stripes + x), load(ambient + x)));
     }
-    for (; x < width; ++x) d[x] = static_cast<std::uint8_t>(std::max(stripes[x] - ambient[x], 0));
+    for (; x < width; ++x) {
+      d_out[x] = static_cast<std::uint8_t>(std::max(stripes[x] - ambient[x], 0));
+    }
   }
   const int lo = std::max(1, radius), hi = width - std::max(1, radius);
   int count = 0;
@@ -42,12 +50,29 @@ int ScanRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int wi
     return std::uint64_t{ok & ~flat};
   };
   if (hi - lo >= 32) {
+    if constexpr (kSparse) {
+      for (; x + 64 <= hi; x += 64) {
+        count = AppendBits(block(x) | block(x + 32) << 32, x, xs, count);
+      }
+    }
     for (; x + 32 <= hi; x += 32) count = AppendBits(block(x), x, xs, count);
     // The last pixels: a block ending at hi, without the pixels already scanned.
     if (x < hi) count = AppendBits(BitsFrom(block(hi - 32), hi - 32, x), hi - 32, xs, count);
     return count;
   }
   return ScanScalar(d, x, hi, radius, threshold, xs, count);
+}
+
+}  // namespace
+
+int ScanRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int width, int radius,
+                std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs) {
+  return ScanRow<false>(stripes, ambient, width, radius, threshold, d, xs);
+}
+
+int ScanSparseRowAvx2(const std::uint8_t* stripes, const std::uint8_t* ambient, int width,
+                      int radius, std::uint8_t threshold, std::uint8_t* d, std::int32_t* xs) {
+  return ScanRow<true>(stripes, ambient, width, radius, threshold, d, xs);
 }
 
 }  // namespace stereo::stripe_scan

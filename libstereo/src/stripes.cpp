@@ -434,7 +434,11 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
 
   std::vector<std::uint8_t> d(width);
   std::vector<std::int32_t> candidates(width + 2);
+  // Rows scanned by the sparse version while the row before held fewer than one candidate in
+  // 32 pixels (both give the same candidates).
   const stripe_scan::ScanRowFunction scan_row = stripe_scan::SelectScanRow();
+  const stripe_scan::ScanRowFunction scan_sparse_row = stripe_scan::SelectScanSparseRow();
+  int candidates_before = width;
   // Room for a row's peaks and one sentinel.
   std::vector<Peak> peaks(width / 2 + 2);
   // The chunk pool: a chunk is taken for a peak that starts a segment, and for every
@@ -463,11 +467,15 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   const auto step = static_cast<float>(options.max_step_px);
   const int max_gap = options.max_gap_rows;
   for (int y = 0; y < height; ++y) {
-    const int candidate_count =
-        scan_row(stripes[y], ambient.empty() ? nullptr : ambient[y], width,
-                 options.prominence_radius, threshold, d.data(), candidates.data());
-    const int peak_count =
-        PeakCentres(d.data(), stripes[y], width, candidates.data(), candidate_count, peaks.data());
+    // Without an ambient image d is the stripe row itself, read in place.
+    const std::uint8_t* const ambient_row = ambient.empty() ? nullptr : ambient[y];
+    std::uint8_t* const d_row = ambient_row ? d.data() : nullptr;
+    const int candidate_count = (32 * candidates_before < width ? scan_sparse_row : scan_row)(
+        stripes[y], ambient_row, width, options.prominence_radius, threshold, d_row,
+        candidates.data());
+    candidates_before = candidate_count;
+    const int peak_count = PeakCentres(ambient_row ? d_row : stripes[y], stripes[y], width,
+                                       candidates.data(), candidate_count, peaks.data());
     result.peaks += peak_count;
 
     // Linking (LinkRow).
