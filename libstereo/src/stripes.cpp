@@ -230,6 +230,9 @@ class Finisher {
       double* sum = prefix_.data();
       double running = 0.0;
       sum[0] = running;
+      // (Unrolled: the sum is one chain of additions, so the loop's own instructions would be
+      // a third of it.)
+#pragma GCC unroll 4
       for (int i = 0; i < n; ++i) sum[i + 1] = running += x[i];
       const int k = smooth_rows_;
       auto mean = [sum](int i, int half) {
@@ -239,6 +242,7 @@ class Finisher {
       const int head = std::min(k, n), tail = std::max(head, n - k);
       for (int i = 0; i < head; ++i) x[i] = mean(i, std::min({k, i, n - 1 - i}));
       const double rows = 2 * k + 1;
+#pragma GCC unroll 4
       for (int i = head; i < tail; ++i) {
         x[i] = static_cast<float>((sum[i + k + 1] - sum[i - k]) / rows);
       }
