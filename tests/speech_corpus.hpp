@@ -149,7 +149,7 @@ struct Score {
   int deictics = 0, deictics_right = 0;
   double audio_s = 0.0, decode_s = 0.0;
   std::vector<std::string> mistakes;  // "ref -> hyp"
-  std::vector<double> margins;        // the deciding rejection scores (first floor)
+  std::vector<double> margins;        // the deciding rejection scores
 
   void Add(const std::string& ref, const plan::Utterance& u) {
     const auto r = Words(ref), h = Words(u.best_guess);
@@ -162,7 +162,7 @@ struct Score {
       mistakes.push_back(ref + " -> " + u.best_guess);
     }
     if (!u.understood) ++rejected;
-    if (u.first_floor_score) margins.push_back(*u.first_floor_score);
+    if (u.deciding_score) margins.push_back(*u.deciding_score);
     ref_words += static_cast<int>(r.size());
     word_errors += a.errors;
     for (std::size_t i = 0; i < r.size(); ++i) {

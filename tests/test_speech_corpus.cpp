@@ -2,13 +2,18 @@
 // clean and with white noise), through the bundled knowledge base's grammar, fed in blocks as
 // from a microphone. Prints sentence accuracy, word error rate, deictic accuracy, rejections and
 // real-time factor per voice and condition; checks issue 8's goal of >= 95 % of sentences on
-// clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal is not met and is
-// a floor at what is measured, so that a regression shows (the goal stays open in the issue):
-// >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are (76.2 % /
-// 13.3 % measured, held out: neither half is met).
+// clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal, >= 80 % of
+// out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, is not met and is a
+// floor at what is measured, so that a regression shows (the goal stays open in the issue): on
+// the first held-out set 86.7 % / 9.5 % (met), on the second and third, written before the
+// current rule was measured on them, 70.8 % / 3.3 % and 39.2 % / 4.2 % (near misses, commands
+// with a word the grammar lacks, are mostly let through).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "plan/knowledge.hpp"
 #include "plan/speech_grammar.hpp"
@@ -161,58 +166,92 @@ double FlaggedAt(const std::vector<double>& margins, double threshold) {
   return margins.empty() ? 0.0 : double(n) / double(margins.size());
 }
 
+// The threshold rule that chose the shipped default (docs/speech.md), as a rejection margin: the
+// middle of the thresholds that meet issue 8's goal on the tuning sentences, between the
+// strictest that flags at most 10 % of IN and the loosest that flags at least 80 % of OUT (where
+// none meets it, the first of the two).
+double TunedThreshold(std::vector<double> in, std::vector<double> out) {
+  std::sort(in.begin(), in.end());
+  std::sort(out.begin(), out.end());
+  const double strictest = in[static_cast<std::size_t>(0.10 * double(in.size()))];
+  const double loosest = out[static_cast<std::size_t>(std::ceil(0.80 * double(out.size()))) - 1];
+  return loosest < strictest ? -(strictest + loosest) / 2.0 : -strictest + 1e-9;
+}
+
 // Issue 8: >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, on
-// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written 76.2 %
-// of the held-out out-of-grammar sentences were flagged, and 13.3 % of the in-grammar ones
-// (mostly espeak-ng en-us-nyc); both halves are floors at where they stand (before the
-// batch-CMN front end and the mean-word-margin rule: 20 % / 0 %). The score compared is the
-// first noise floor's (Utterance::first_floor_score), whichever combined decode gave the words. The
-// threshold is chosen on the tuning half here too, by the rule that chose the shipped default (the
-// strictest threshold that keeps the in-grammar flags at or under 10 %), and must agree with it.
+// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written the
+// first held-out set (35 + 35 sentences, looked at in earlier rounds) met it, 86.7 % / 9.5 %, but
+// the second (30 + 30 sentences written before this rule was measured on them, also spoken by
+// flite rms) did not: 70.8 % of its out-of-grammar sentences flagged (the misses mostly near
+// misses, a command with a word the grammar lacks), 3.3 % of its in-grammar ones; nor the third
+// (30 + 30, written after the second was measured, 20 of its 30 out-of-grammar sentences near
+// misses): 39.2 % / 4.2 %. The floors stand about two sentences under what was measured (before
+// this rule, on the first two sets: 76.2 % / 13.3 % and 71.7 % / 8.3 %). The score compared is the
+// deciding floor's (Utterance::deciding_score), whichever combined decode gave the words. The
+// threshold is chosen on the tuning half here too, by the rule that chose the shipped default,
+// and must agree with it.
 TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   const std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
   const std::vector<Voice> held_out_voices = {
       {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
+  std::vector<Voice> fresh_voices = held_out_voices;
+  fresh_voices.push_back({"flite", "rms"});
   const auto in_tuning = Margins(*this, tuning_voices, plan::testing::InGrammarTuning());
   const auto out_tuning = Margins(*this, tuning_voices, plan::testing::OutOfGrammarTuning());
-  std::vector<double> sorted = in_tuning;
-  std::sort(sorted.begin(), sorted.end());
-  // Flag at most 10 % (the goal's own limit) of the tuning in-grammar sentences: the threshold
-  // sits at that quantile.
-  const std::size_t k = static_cast<std::size_t>(0.10 * double(sorted.size()));
-  const double tuned = -sorted[k] + 1e-9;
+  const double tuned = TunedThreshold(in_tuning, out_tuning);
   const auto in_held = Margins(*this, held_out_voices, plan::testing::InGrammarHeldOut());
   const auto out_held = Margins(*this, held_out_voices, plan::testing::OutOfGrammarHeldOut());
+  const auto in_fresh = Margins(*this, fresh_voices, plan::testing::InGrammarFreshHeldOut());
+  const auto out_fresh = Margins(*this, fresh_voices, plan::testing::OutOfGrammarFreshHeldOut());
+  const auto in_third = Margins(*this, fresh_voices, plan::testing::InGrammarThirdHeldOut());
+  const auto out_third = Margins(*this, fresh_voices, plan::testing::OutOfGrammarThirdHeldOut());
   const double shipped = recogniser_->Options().rejection_margin;
   std::printf("rejection threshold: tuned here %.2f, shipped %.2f\n", tuned, shipped);
-  std::printf("%-28s %12s %12s\n", "set", "in-grammar", "out-of-gr.");
-  std::printf("%-28s %11.1f%% %11.1f%%\n", "tuning (tuned threshold)",
-              100 * FlaggedAt(in_tuning, tuned), 100 * FlaggedAt(out_tuning, tuned));
-  std::printf("%-28s %11.1f%% %11.1f%%\n", "held out (tuned threshold)",
-              100 * FlaggedAt(in_held, tuned), 100 * FlaggedAt(out_held, tuned));
-  std::printf("%-28s %11.1f%% %11.1f%%\n", "held out (shipped)", 100 * FlaggedAt(in_held, shipped),
-              100 * FlaggedAt(out_held, shipped));
+  std::printf("%-32s %12s %12s\n", "set", "in-grammar", "out-of-gr.");
+  for (const auto& [name, in, out, threshold] :
+       {std::tuple{"tuning (tuned threshold)", &in_tuning, &out_tuning, tuned},
+        {"held out (tuned threshold)", &in_held, &out_held, tuned},
+        {"held out (shipped)", &in_held, &out_held, shipped},
+        {"second held out (shipped)", &in_fresh, &out_fresh, shipped},
+        {"third held out (shipped)", &in_third, &out_third, shipped}}) {
+    std::printf("%-32s %11.1f%% %11.1f%%\n", name, 100 * FlaggedAt(*in, threshold),
+                100 * FlaggedAt(*out, threshold));
+  }
   for (const auto& [name, m] : {std::pair{"in tuning", &in_tuning},
                                 {"out tuning", &out_tuning},
                                 {"in held out", &in_held},
-                                {"out held out", &out_held}}) {
+                                {"out held out", &out_held},
+                                {"in 2nd held", &in_fresh},
+                                {"out 2nd held", &out_fresh},
+                                {"in 3rd held", &in_third},
+                                {"out 3rd held", &out_third}}) {
     std::vector<double> v = *m;
     std::sort(v.begin(), v.end());
     std::printf("  %-14s", name);
     for (double x : v) std::printf(" %.2f", x);
     std::printf("\n");
   }
-  EXPECT_NEAR(tuned, shipped, 0.35);
+  EXPECT_NEAR(tuned, shipped, 0.05);
   std::printf(
       "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
-      "in-grammar ones; measured %.1f %% / %.1f %%\n",
-      100 * FlaggedAt(out_held, shipped), 100 * FlaggedAt(in_held, shipped));
-  // Neither half is met: both are held near where they stand (14 and 80 of 105, 13.3 % and
-  // 76.2 %): at most 16 in-grammar sentences flagged, at least 78 out-of-grammar ones. The
-  // in-grammar half was met (0 %) by the earlier rule, which flagged 20 % of the out-of-grammar
-  // sentences.
-  EXPECT_LE(FlaggedAt(in_held, shipped), 0.16);
-  EXPECT_GE(FlaggedAt(out_held, shipped), 0.74);
+      "in-grammar ones; measured %.1f %% / %.1f %% (first set), %.1f %% / %.1f %% (second), "
+      "%.1f %% / %.1f %% (third)\n",
+      100 * FlaggedAt(out_held, shipped), 100 * FlaggedAt(in_held, shipped),
+      100 * FlaggedAt(out_fresh, shipped), 100 * FlaggedAt(in_fresh, shipped),
+      100 * FlaggedAt(out_third, shipped), 100 * FlaggedAt(in_third, shipped));
+  // First held-out set: 10 of 105 in-grammar and 91 of 105 out-of-grammar sentences flagged when
+  // this was written (the goal holds); the floors allow two sentences either way: at most 12, at
+  // least 89.
+  EXPECT_LE(FlaggedAt(in_held, shipped), 0.12);
+  EXPECT_GE(FlaggedAt(out_held, shipped), 0.84);
+  // Second held-out set: 4 of 120 and 85 of 120 (the out-of-grammar half is not met): at most 7,
+  // at least 82.
+  EXPECT_LE(FlaggedAt(in_fresh, shipped), 0.06);
+  EXPECT_GE(FlaggedAt(out_fresh, shipped), 0.68);
+  // Third held-out set (two thirds of its out-of-grammar sentences near misses): 5 of 120 and 47
+  // of 120: at most 7, at least 45.
+  EXPECT_LE(FlaggedAt(in_third, shipped), 0.06);
+  EXPECT_GE(FlaggedAt(out_third, shipped), 0.37);
 }
 
 }  // namespace

@@ -141,7 +141,8 @@ nlohmann::json UtteranceJson(const Utterance& u) {
     if (u.worst_word_margin) j["scores"]["worst_word_margin"] = *u.worst_word_margin;
     if (u.worst_words_margin) j["scores"]["worst_words_margin"] = *u.worst_words_margin;
     if (u.rejection_score) j["scores"]["rejection_score"] = *u.rejection_score;
-    if (u.first_floor_score) j["scores"]["first_floor_rejection_score"] = *u.first_floor_score;
+    if (u.word_frames_margin) j["scores"]["word_frames_margin"] = *u.word_frames_margin;
+    if (u.deciding_score) j["scores"]["deciding_score"] = *u.deciding_score;
     j["scores"]["noise_floor"] = u.noise_floor;
   }
   if (u.audio_seconds > 0.0) {

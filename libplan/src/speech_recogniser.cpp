@@ -99,6 +99,8 @@ stereo::Expected<void> RecogniserOptions::Check() const {
   if (!(confidence_scale > 0.0)) return stereo::Unexpected("speech: confidence_scale must be > 0");
   if (!(rejection_margin >= 0.0))
     return stereo::Unexpected("speech: rejection_margin must be >= 0");
+  if (!(decision_word_weight >= 0.0))
+    return stereo::Unexpected("speech: decision_word_weight must be >= 0");
   if (!(word_insertion_penalty > 0.0 && word_insertion_penalty <= 1.0)) {
     return stereo::Unexpected("speech: word_insertion_penalty must be in (0, 1]");
   }
@@ -370,10 +372,12 @@ Utterance Recogniser::Finish() {
     floors.insert(floors.end(), options_.combined_noise_floors.begin(),
                   options_.combined_noise_floors.end());
   }
-  // The answer is the decode with the highest rejection score; the rejection is the first
-  // floor's (RecogniserOptions::combined_noise_floors).
+  // The answer is the decode with the highest selection score (rejection_score); the rejection
+  // is decided by deciding_floor's decode (RecogniserOptions::deciding_floor).
+  const std::size_t deciding =
+      options_.deciding_floor < floors.size() ? options_.deciding_floor : 0;
   std::optional<Utterance> best;
-  std::optional<double> first_score;
+  std::optional<double> deciding_score;
   for (std::size_t i = 0; i < floors.size(); ++i) {
     if (i > 0) StartDecoders();
     if (options_.batch_cmn && !d.audio.empty()) {
@@ -396,14 +400,16 @@ Utterance Recogniser::Finish() {
     if (d.phones) ps_end_utt(d.phones);
     Utterance u = ReadHypothesis();
     u.noise_floor = i;
-    if (i == 0) first_score = u.rejection_score;
+    if (i == deciding && u.margin && u.word_frames_margin) {
+      deciding_score = *u.margin + options_.decision_word_weight * *u.word_frames_margin;
+    }
     const double lowest = -std::numeric_limits<double>::infinity();
     if (!best || u.rejection_score.value_or(lowest) > best->rejection_score.value_or(lowest)) {
       best = std::move(u);
     }
   }
-  best->first_floor_score = first_score;
-  Decide(*best, first_score);
+  best->deciding_score = deciding_score;
+  Decide(*best, deciding_score);
   d.audio.clear();
   d.blocks.clear();
   d.busy += std::chrono::steady_clock::now() - t0;
@@ -457,6 +463,7 @@ Utterance Recogniser::ReadHypothesis() const {
       ps_seg_prob(seg, &ascr, &lscr, &lback);
       phone_segments.push_back({sf, ef, ascr});
     }
+    double words_sum = 0.0, words_frames = 0.0;  // for word_frames_margin
     for (const Segment& w : word_segments) {
       double phone_ascr = 0.0;
       for (const Segment& p : phone_segments) {
@@ -468,8 +475,11 @@ Utterance Recogniser::ReadHypothesis() const {
           (logmath_log_to_ln(lmath, w.ascr) - logmath_log_to_ln(lmath, 1) * phone_ascr) /
           double(w.ef - w.sf + 1);
       u.word_margins.push_back(m);
+      words_sum += m * double(w.ef - w.sf + 1);
+      words_frames += double(w.ef - w.sf + 1);
       if (!u.worst_word_margin || m < *u.worst_word_margin) u.worst_word_margin = m;
     }
+    if (words_frames > 0.0) u.word_frames_margin = words_sum / words_frames;
     // The mean of the worst_words lowest word margins (0 or fewer words: of all of them).
     std::vector<double> sorted = u.word_margins;
     std::sort(sorted.begin(), sorted.end());
@@ -492,7 +502,7 @@ void Recogniser::Decide(Utterance& u, std::optional<double> score) const {
     if (!score) {
       u.confidence = 0.0;
       u.reason =
-          "out of grammar: the grammar search over the first noise floor found no path; "
+          "out of grammar: the grammar search over the deciding noise floor found no path; "
           "best guess '" +
           u.best_guess + "'";
     } else {

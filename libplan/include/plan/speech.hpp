@@ -45,15 +45,20 @@ struct Utterance {
   std::optional<double> margin;              // grammar - phone loop (<= 0 in practice)
   std::optional<double> worst_word_margin;   // the same, acoustic only, for the worst word
   std::optional<double> worst_words_margin;  // the mean over the worst words (default all)
-  std::optional<double> rejection_score;     // margin + weight * worst_words_margin (the rule)
-  std::vector<double> word_margins;          // per word of best_guess, acoustic, per frame
-  double audio_seconds = 0.0;                // length of the input audio
-  double decode_seconds = 0.0;               // wall-clock time spent decoding
-  std::vector<std::string> unspeakable;      // grammar nouns left out: not in the dictionary
+  std::optional<double> rejection_score;  // margin + weight * worst_words_margin: picks the decode
+  std::vector<double> word_margins;       // per word of best_guess, acoustic, per frame
+  // The word margins weighted by their words' lengths: the acoustic margin over all the words'
+  // frames together, fillers and pauses left out.
+  std::optional<double> word_frames_margin;
+  double audio_seconds = 0.0;            // length of the input audio
+  double decode_seconds = 0.0;           // wall-clock time spent decoding
+  std::vector<std::string> unspeakable;  // grammar nouns left out: not in the dictionary
   // With combined noise floors (plan/speech_recogniser.hpp): which floor's decode gave the words
-  // and the scores above (0: the first), and the first floor's rejection score, which decides.
+  // and the scores above (0: the first), and the score the rejection is decided by: margin +
+  // decision_word_weight * word_frames_margin of RecogniserOptions::deciding_floor's decode
+  // (empty: that decode found no grammar path).
   std::size_t noise_floor = 0;
-  std::optional<double> first_floor_score;
+  std::optional<double> deciding_score;
 };
 
 // The DATASET.md "hmi-listen" object: text, words[{word,start,end}], confidence, understood,

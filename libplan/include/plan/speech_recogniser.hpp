@@ -11,18 +11,23 @@
 // loop is weighted by the model's phone bigram (en-us-phone.lm.bin) as the grammar is by its
 // transitions (both include language weight and insertion penalties). In-grammar speech costs
 // the grammar little against the free phone loop (margin near 0); other speech costs it more,
-// often in a word or two the grammar lacks, so the worst words count too:
-//   word_margin = (ascr_word - ascr_phone_loop over the word's frames) / frames
-//   worst_words = the mean of the worst_words lowest word margins (default 0: of all words)
-//   score = margin + worst_word_weight * worst_words
+// often in a word or two the grammar lacks, so the words' own acoustic margins count too:
+//   word_margin        = (ascr_word - ascr_phone_loop over the word's frames) / frames
+//   word_frames_margin = the same over all the words' frames together (the word margins
+//                        weighted by their lengths)
+//   score = margin + decision_word_weight * word_frames_margin
 // The utterance is rejected when score < -rejection_margin, and
 //   confidence = 1 / (1 + exp(-(score + rejection_margin) / confidence_scale))
-// (0.5 at the threshold). The threshold was chosen on a tuning set and is measured on others
-// (docs/speech.md). Grammar decodes give no posterior (ps_get_prob is 0), hence this score.
+// (0.5 at the threshold). The rule and threshold were chosen on a tuning set and are measured
+// on others (docs/speech.md). Grammar decodes give no posterior (ps_get_prob is 0; a posterior
+// computed on the grammar's own lattice separates in- from out-of-grammar speech far worse, as
+// does the gap to the second-best grammar path), hence this score.
 //
 // System combination: the recording is decoded over two noise floors (white at 50 dB under the
-// loudest block; low-passed at 35 dB) and the decode with the higher score gives the words; the
-// first floor's score decides the rejection (RecogniserOptions::combined_noise_floors).
+// loudest block; low-passed at 35 dB). The decode with the higher selection score
+//   rejection_score = margin + worst_word_weight * (mean of the worst_words lowest word margins)
+// gives the words; the second (low-passed) floor's score above decides the rejection
+// (RecogniserOptions::deciding_floor), whichever decode gave the words.
 //
 // Word times come from the grammar path's segmentation at 100 frames per second, in seconds from
 // the start of the audio fed since Start(); silence removal is off so pauses keep their length.
@@ -55,11 +60,19 @@ struct RecogniserOptions {
   // A speaker's MLLR transform of the means (pocketsphinx's -mllr; hmi-enroll writes it, see
   // plan/speech_enroll.hpp). Empty: none.
   std::filesystem::path mllr_matrix;
-  // Rejection: speech whose score (natural log per frame against the phone loop, see above) is
-  // below -rejection_margin is out of grammar. Chosen on the tuning corpus of docs/speech.md (the
-  // strictest value that flags at most 10 % of its in-grammar sentences).
-  double rejection_margin = 5.4;
-  double worst_word_weight = 1.0;  // the word margins' share of the score
+  // Rejection: speech whose deciding score (natural log per frame against the phone loop, see
+  // above) is below -rejection_margin is out of grammar. Chosen on the tuning corpus of
+  // docs/speech.md: the middle of the thresholds that meet the goal there (between the strictest
+  // that flags at most 10 % of its in-grammar sentences and the loosest that flags at least 80 %
+  // of its out-of-grammar ones).
+  double rejection_margin = 1.87;
+  double decision_word_weight = 0.25;  // word_frames_margin's share of the deciding score
+  // Which decode's score decides: 0 the first floor's (noise_floor_db), i >= 1 that of
+  // combined_noise_floors[i - 1]; the first floor's where that floor is not decoded (batch_cmn
+  // off, fewer combined floors). The threshold above was chosen for the default.
+  std::size_t deciding_floor = 1;
+  // The selection score (rejection_score above), which picks among the combined decodes.
+  double worst_word_weight = 1.0;  // the word margins' share of it
   std::size_t worst_words = 0;     // how many of the lowest word margins are averaged; 0: all
   double confidence_scale = 1.0;   // width of the confidence's logistic, same units
   bool phone_loop = true;          // false: no rejection (confidence 1 for any answer)
@@ -95,9 +108,9 @@ struct RecogniserOptions {
   // a = noise_floor_tilt (0: white), at the same power.
   double noise_floor_tilt = 0.0;
   // System combination (batch_cmn with the phone loop only): each recording is decoded again
-  // over each of these floors, and the hypothesis with the highest rejection score (below) is the
-  // answer, with its own scores and word times; whether it is rejected is still decided by the
-  // first floor's score (Utterance::first_floor_score), on which the threshold was chosen. Each
+  // over each of these floors, and the hypothesis with the highest selection score (above) is
+  // the answer, with its own scores and word times; whether it is rejected is decided by
+  // deciding_floor's score (Utterance::deciding_score), on which the threshold was chosen. Each
   // floor costs one more decode of both searches. Default: 35 dB under the loudest block,
   // low-passed (a = 0.9: -6 dB per octave above about 270 Hz), which hears word pauses as
   // pauses where the white floor heard a fricative; measured in docs/speech.md.
@@ -106,8 +119,8 @@ struct RecogniserOptions {
   // grammar search only. Empty by default (the measured settings above are the defaults).
   std::vector<std::string> extra_args;
   std::vector<std::string> extra_grammar_args;
-  // Validity: a positive block size and scale, a non-negative margin and noise floor, tilts in
-  // [0, 1), combined floors above 0 dB, an even number of extra arguments.
+  // Validity: a positive block size and scale, a non-negative margin, word weight and noise
+  // floor, tilts in [0, 1), combined floors above 0 dB, an even number of extra arguments.
   stereo::Expected<void> Check() const;
 };
 
@@ -147,7 +160,7 @@ class Recogniser {
   struct Decoders;
   void StartDecoders();              // a new stream and utterance in both decoders
   Utterance ReadHypothesis() const;  // the ended utterance's words and scores
-  // Confidence, understood or the reason not, from SCORE (the first floor's rejection score).
+  // Confidence, understood or the reason not, from SCORE (Utterance::deciding_score).
   void Decide(Utterance& u, std::optional<double> score) const;
   Recogniser(RecogniserOptions options, std::unique_ptr<Decoders> decoders);
   RecogniserOptions options_;
