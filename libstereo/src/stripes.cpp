@@ -470,9 +470,13 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
 
   const auto step = static_cast<float>(options.max_step_px);
   const int max_gap = options.max_gap_rows;
+  const bool has_ambient = !ambient.empty();
+  // The walk's fixed fields; the others are set for each row.
+  RowWalk walk{0,       peaks.data(),       0,     nullptr, 0, nullptr, nullptr, step,
+               max_gap, options.min_length, strong};
   for (int y = 0; y < height; ++y) {
     // Without an ambient image d is the stripe row itself, read in place.
-    const std::uint8_t* const ambient_row = ambient.empty() ? nullptr : ambient[y];
+    const std::uint8_t* const ambient_row = has_ambient ? ambient[y] : nullptr;
     std::uint8_t* const d_row = ambient_row ? d.data() : nullptr;
     const int candidate_count = (32 * candidates_before < width ? scan_sparse_row : scan_row)(
         stripes[y], ambient_row, width, options.prominence_radius, threshold, d_row,
@@ -495,9 +499,13 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
     next.Reserve(active_count + n + 2, 0);
     ended.Reserve(active_count + 1, 0);
     std::size_t ended_count = 0;
-    const std::size_t out = LinkRow({y, peaks.data(), n, active.data(), active_count, next.data(),
-                                     ended.data(), step, max_gap, options.min_length, strong},
-                                    pool, ended_count);
+    walk.y = y;
+    walk.n = n;
+    walk.active = active.data();
+    walk.active_count = active_count;
+    walk.next = next.data();
+    walk.ended = ended.data();
+    const std::size_t out = LinkRow(walk, pool, ended_count);
     // Ended segments are finished in the order they ended, if they are kept (see Keeps); their
     // chunks serve the next rows.
     for (std::size_t k = 0; k < ended_count; ++k) {
