@@ -357,19 +357,22 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
       // Continue segment a, filling a gap by linear interpolation.
       const ActiveEntry& e = *a++;
       int chunk = e.chunk();
-      if (e.last_y + 1 < y) [[unlikely]] {
-        const float last_x = e.x;
-        const int last_y = e.last_y;
-        for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
-          const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
-          const int i = gap_y - e.first_y;
-          if (i % kChunkRows == 0) chunk = new_chunk(chunk);
-          *record(chunk, i) = {last_x + t * (px - last_x), 0.0f};
-        }
-      }
       const int i = y - e.first_y;
-      if (i % kChunkRows == 0) [[unlikely]]
-        chunk = new_chunk(chunk);
+      // Both rare, so tested with one branch: a gap to fill, and a row that starts a chunk.
+      const bool gap = e.last_y + 1 < y;
+      if (gap | (i % kChunkRows == 0)) [[unlikely]] {
+        if (gap) {
+          const float last_x = e.x;
+          const int last_y = e.last_y;
+          for (int gap_y = last_y + 1; gap_y < y; ++gap_y) {
+            const float t = static_cast<float>(gap_y - last_y) / static_cast<float>(y - last_y);
+            const int gap_i = gap_y - e.first_y;
+            if (gap_i % kChunkRows == 0) chunk = new_chunk(chunk);
+            *record(chunk, gap_i) = {last_x + t * (px - last_x), 0.0f};
+          }
+        }
+        if (i % kChunkRows == 0) chunk = new_chunk(chunk);
+      }
       *record(chunk, i) = {px, height_dn};
       *out++ = {px, y, e.first_y, ActiveEntry::Pack(chunk, e.strong() | (height_dn >= strong))};
     } else {
