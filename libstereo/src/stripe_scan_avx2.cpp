@@ -99,33 +99,51 @@ std::int64_t SmallStepsAvx2(const std::uint8_t* stripes, std::size_t stripes_ste
         ambient ? ambient + static_cast<std::size_t>(y) * ambient_step : nullptr;
     __m256i lanes[kSmallSteps];
     for (auto& l : lanes) l = zero;
-    // A byte lane counts at most one difference a block: summed before 255 blocks.
-    int x = 0, blocks = 0;
-    for (; x + 33 <= width; x += 32) {
-      const __m256i s0 = load(s + x), s1 = load(s + x + 1);
+    // |e[at + 1 + j] - e[at + j]| in byte j, for j < 32.
+    auto steps = [&](int at) {
+      const __m256i s0 = load(s + at), s1 = load(s + at + 1);
       __m256i e0_lo = _mm256_unpacklo_epi8(s0, zero), e0_hi = _mm256_unpackhi_epi8(s0, zero);
       __m256i e1_lo = _mm256_unpacklo_epi8(s1, zero), e1_hi = _mm256_unpackhi_epi8(s1, zero);
       if (a) {
-        const __m256i a0 = load(a + x), a1 = load(a + x + 1);
+        const __m256i a0 = load(a + at), a1 = load(a + at + 1);
         e0_lo = _mm256_sub_epi16(e0_lo, _mm256_unpacklo_epi8(a0, zero));
         e0_hi = _mm256_sub_epi16(e0_hi, _mm256_unpackhi_epi8(a0, zero));
         e1_lo = _mm256_sub_epi16(e1_lo, _mm256_unpacklo_epi8(a1, zero));
         e1_hi = _mm256_sub_epi16(e1_hi, _mm256_unpackhi_epi8(a1, zero));
       }
-      const __m256i v = _mm256_packus_epi16(_mm256_abs_epi16(_mm256_sub_epi16(e1_lo, e0_lo)),
-                                            _mm256_abs_epi16(_mm256_sub_epi16(e1_hi, e0_hi)));
+      return _mm256_packus_epi16(_mm256_abs_epi16(_mm256_sub_epi16(e1_lo, e0_lo)),
+                                 _mm256_abs_epi16(_mm256_sub_epi16(e1_hi, e0_hi)));
+    };
+    auto count = [&](__m256i v) {
       for (int t = 0; t < kSmallSteps; ++t) {
         lanes[t] =
             _mm256_sub_epi8(lanes[t], _mm256_cmpeq_epi8(v, _mm256_set1_epi8(static_cast<char>(t))));
       }
-      if (++blocks == 255 || x + 65 > width) {
-        for (int t = 0; t < kSmallSteps; ++t) {
-          totals[t] = _mm256_add_epi64(totals[t], _mm256_sad_epu8(lanes[t], zero));
-          lanes[t] = zero;
-        }
-        blocks = 0;
+    };
+    auto flush = [&] {
+      for (int t = 0; t < kSmallSteps; ++t) {
+        totals[t] = _mm256_add_epi64(totals[t], _mm256_sad_epu8(lanes[t], zero));
+        lanes[t] = zero;
       }
+    };
+    // A byte lane counts at most one difference a block: summed before 255 blocks.
+    int x = 0, blocks = 0;
+    for (; x + 33 <= width; x += 32) {
+      count(steps(x));
+      if (++blocks == 255) flush(), blocks = 0;
     }
+    if (width >= 33 && x + 1 < width) {
+      // The last differences: the block that ends at the row's end, its lanes before x set to
+      // 255 (counted already; 255 is no small value).
+      const int at = width - 33;
+      const __m256i lane =
+          _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20,
+                           21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+      const __m256i counted = _mm256_cmpgt_epi8(_mm256_set1_epi8(static_cast<char>(x - at)), lane);
+      count(_mm256_or_si256(steps(at), counted));
+      x = width - 1;
+    }
+    flush();
     for (; x + 1 < width; ++x) {
       const int e0 = s[x] - (a ? a[x] : 0), e1 = s[x + 1] - (a ? a[x + 1] : 0);
       const int v = e1 > e0 ? e1 - e0 : e0 - e1;
