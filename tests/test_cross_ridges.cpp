@@ -2,15 +2,18 @@
 // running from column to column is a ridge, the edge of a bright face is not), and
 // AddCrossRidgeObjects on stripes made by hand (the stripe points on a ridge, raised a few
 // millimetres over several stripes, are a thin object; flat, too few stripes, or beside a blob,
-// they are not).
+// they are not). Also the ambient images' averaging over three rows, before the ridges along the
+// stripes are found: exact, and a faint line in noise is one ridge after it, pieces before.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <opencv2/core.hpp>
 
 #include "stereo/perception.hpp"
 #include "stereo/segmentation.hpp"
+#include "stereo/stripes.hpp"
 
 namespace {
 
@@ -52,6 +55,49 @@ TEST(CrossRidges, ALineAcrossTheColumnsIsARidgeAndAFacesEdgeIsNot) {
   EXPECT_TRUE(none->segments.empty());
   EXPECT_FALSE(none->empty_reason.empty());
   EXPECT_FALSE(stereo::ExtractCrossRidges(cv::Mat(), stereo::RidgeExtractionOptions(), 4.0));
+}
+
+TEST(AmbientRidges, AveragingThreeRowsKeepsAFaintLineWhole) {
+  // Exact: the rounded mean of a column's three rows, the edge rows repeated; not an 8-bit grey
+  // image: returned as it is.
+  cv::Mat1b small(4, 20);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 20; ++x) small(y, x) = static_cast<std::uint8_t>((37 * x + 101 * y) % 256);
+  }
+  const cv::Mat1b averaged = stereo::AverageThreeRows(small);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 20; ++x) {
+      const int sum = small(std::max(y - 1, 0), x) + small(y, x) + small(std::min(y + 1, 3), x);
+      EXPECT_EQ(averaged(y, x), (sum + 1) / 3) << "row " << y << " column " << x;
+    }
+  }
+  const cv::Mat colour(4, 20, CV_8UC3, cv::Scalar(1, 2, 3));
+  EXPECT_EQ(stereo::AverageThreeRows(colour).data, colour.data);
+  // A line 2 pixels wide, 8 DN above a table of 40 DN with noise of 2 DN, leaning 0.4 pixels a
+  // row from rows 20 to 180: averaged, at the lowered floor (9 DN / sqrt(3)), its longest ridge
+  // covers 100 rows or more (111 when written); as it is, at 9 DN, the line falls into pieces
+  // under half as long (39).
+  cv::Mat image = NoisyImage();
+  for (int row = 20; row <= 180; ++row) {
+    const int x = 60 + static_cast<int>(std::lround(0.4 * (row - 20)));
+    image.at<std::uint8_t>(row, x) += 8;
+    image.at<std::uint8_t>(row, x + 1) += 8;
+  }
+  stereo::StripeExtractionOptions along = stereo::RidgeExtractionOptions();
+  along.min_threshold_dn /= std::sqrt(3.0);
+  const auto found = stereo::ExtractStripes(stereo::AverageThreeRows(image), cv::Mat(), along);
+  ASSERT_TRUE(found.has_value()) << found.error().message;
+  int longest = 0;
+  for (const stereo::StripeSegment& s : found->segments) longest = std::max(longest, s.length());
+  EXPECT_GE(longest, 100);
+  const auto raw = stereo::ExtractStripes(image, cv::Mat(), stereo::RidgeExtractionOptions());
+  ASSERT_TRUE(raw.has_value());
+  int longest_raw = 0;
+  for (const stereo::StripeSegment& s : raw->segments)
+    longest_raw = std::max(longest_raw, s.length());
+  EXPECT_GE(longest, 2 * longest_raw);
+  std::printf("faint line over 161 rows: longest ridge %d rows averaged, %d as it is\n", longest,
+              longest_raw);
 }
 
 // Ten stripes in the left image at columns 100, 110, ..., 190, rows 50..150, each its own

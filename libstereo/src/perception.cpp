@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "stripe_scan.hpp"
@@ -62,6 +63,35 @@ StripeExtractionOptions RidgeExtractionOptions() {
   return options;
 }
 
+// (a + b + c + 1) / 3 is computed as (s * 0xAAAB) >> 17, which is exact for every 16-bit s.
+cv::Mat AverageThreeRows(const cv::Mat& image) {
+  if (image.empty() || image.type() != CV_8UC1) return image;
+  const cv::Mat1b in = image;
+  cv::Mat1b averaged(in.size());
+  const int width = in.cols;
+  for (int y = 0; y < in.rows; ++y) {
+    const std::uint8_t* const a = in[std::max(y - 1, 0)];
+    const std::uint8_t* const b = in[y];
+    const std::uint8_t* const c = in[std::min(y + 1, in.rows - 1)];
+    std::uint8_t* const o = averaged[y];
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 one = cv::v_setall_u16(1), magic = cv::v_setall_u16(0xAAAB);
+    for (; x + 16 <= width; x += 16) {
+      cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
+      cv::v_expand(cv::v_load(a + x), a0, a1);
+      cv::v_expand(cv::v_load(b + x), b0, b1);
+      cv::v_expand(cv::v_load(c + x), c0, c1);
+      const cv::v_uint16x8 low = cv::v_mul_hi(a0 + b0 + c0 + one, magic) >> 1;
+      const cv::v_uint16x8 high = cv::v_mul_hi(a1 + b1 + c1 + one, magic) >> 1;
+      cv::v_store(o + x, cv::v_pack(low, high));
+    }
+#endif
+    for (; x < width; ++x) o[x] = static_cast<std::uint8_t>((a[x] + b[x] + c[x] + 1) / 3);
+  }
+  return averaged;
+}
+
 Expected<StripeExtraction> ExtractCrossRidges(const cv::Mat& image,
                                               const StripeExtractionOptions& options,
                                               double min_contrast_dn) {
@@ -109,7 +139,7 @@ namespace {
 
 Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions& options,
                                const StripeExtractionOptions* ridges,
-                               const CrossRidgeOptions* cross) {
+                               const CrossRidgeOptions* cross, bool average_rows) {
   const auto t0 = std::chrono::steady_clock::now();
   if (auto v = ValidateCamera(scene.left, "cameras.left"); !v) return v.error();
   if (auto v = ValidateCamera(scene.right, "cameras.right"); !v) return v.error();
@@ -147,9 +177,16 @@ Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions
   out.left = std::move(*left);
   out.right = std::move(*right);
   if (ridges && !left_ambient.empty() && !right_ambient.empty()) {
-    auto left_ridges = ExtractStripes(left_ambient, cv::Mat(), *ridges);
+    // Averaged over 3 rows, the ambient images' noise is sqrt(3) lower, and so is the floor.
+    StripeExtractionOptions along = *ridges;
+    if (average_rows) {
+      along.min_threshold_dn = std::max(1.0, ridges->min_threshold_dn / std::sqrt(3.0));
+    }
+    auto left_ridges = ExtractStripes(average_rows ? AverageThreeRows(left_ambient) : left_ambient,
+                                      cv::Mat(), along);
     if (!left_ridges) return Error{"left ambient: " + left_ridges.error().message};
-    auto right_ridges = ExtractStripes(right_ambient, cv::Mat(), *ridges);
+    auto right_ridges = ExtractStripes(
+        average_rows ? AverageThreeRows(right_ambient) : right_ambient, cv::Mat(), along);
     if (!right_ridges) return Error{"right ambient: " + right_ridges.error().message};
     out.ridges_left = std::move(*left_ridges);
     out.ridges_right = std::move(*right_ridges);
@@ -166,14 +203,14 @@ Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions
 }  // namespace
 
 Expected<SceneStripes> ExtractScene(const Scene& scene, const StripeExtractionOptions& options) {
-  return Extract(scene, options, nullptr, nullptr);
+  return Extract(scene, options, nullptr, nullptr, false);
 }
 
 Expected<SceneStripes> ExtractScene(const Scene& scene, const PerceptionOptions& options) {
   if (auto v = options.Validate(); !v) return v.error();
-  return Extract(
-      scene, options.stripes, options.find_ridges ? &options.ridges : nullptr,
-      options.find_ridges && options.find_cross_ridges ? &options.cross_ridges : nullptr);
+  return Extract(scene, options.stripes, options.find_ridges ? &options.ridges : nullptr,
+                 options.find_ridges && options.find_cross_ridges ? &options.cross_ridges : nullptr,
+                 options.average_ambient_rows);
 }
 
 Expected<Perception> RecoverScene(const Scene& scene, const SceneStripes& stripes,

@@ -78,6 +78,9 @@ void AddPerceptionFlags(CLI::App& app, PerceptionFlags& flags) {
                "no second pass for thin objects below --above-table (straws)");
   app.add_flag("--no-ridges{false}", o.find_ridges,
                "no thin objects from the ambient images' ridges (straws along the stripes)");
+  app.add_flag("--no-ambient-averaging{false}", o.average_ambient_rows,
+               "ridges along the stripes from the ambient images as they are, not averaged over "
+               "3 rows");
   app.add_flag("--no-cross-ridges{false}", o.find_cross_ridges,
                "no thin objects from the left ambient image's ridges across the stripes "
                "(straws crossing the stripes)");

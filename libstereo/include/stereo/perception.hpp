@@ -36,8 +36,13 @@ MatchOptions PerceptionMatchOptions();
 
 // The extractor's options for ridges in an ambient image: a higher threshold (the table's
 // texture makes short ridges everywhere: 9,000 peaks an image at 4 sigma, 5,400 at 9 DN; a
-// straw stands 40 to 60 DN above the table) and longer segments than for stripes.
+// straw stands 8 to 60 DN above the table) and longer segments than for stripes.
 StripeExtractionOptions RidgeExtractionOptions();
+
+// Every row of an 8-bit grey image averaged with the rows above and below it (the edge rows
+// repeated), rounded to the nearest DN: PerceptionOptions::average_ambient_rows. Any other image
+// is returned as it is, for the extractor to convert or refuse.
+cv::Mat AverageThreeRows(const cv::Mat& image);
 
 struct PerceptionOptions {
   StripeExtractionOptions stripes;
@@ -63,6 +68,15 @@ struct PerceptionOptions {
   // Needs the scene's ambient images; without them nothing is done.
   bool find_ridges = true;
   StripeExtractionOptions ridges = RidgeExtractionOptions();
+  // Each ambient image row is averaged with the rows above and below it before the ridges along
+  // the stripes are found, and the threshold's floor is lowered with the noise, by sqrt(3) (9 to
+  // 5.2 DN). A faint straw is a line 2 pixels wide rising 8 to 12 DN above a table whose noise
+  // (sigma 1.9 DN) broke it into pieces too short to keep; averaging along it (it runs within
+  // half a pixel a row of vertical) keeps its height. On the tuning set: 179 scenes whole
+  // without, 181 with (every floor from 4 to 8 DN gave 181 or 182, 9 DN 180); 180 over 5 rows or
+  // with [1 2 1] / 4. The cross-ridge pass reads the image as it is (averaging along its
+  // direction, or a lower floor there, changed nothing).
+  bool average_ambient_rows = true;
   // Thin objects across the stripes: the left ambient image's ridges found column by column
   // (ExtractCrossRidges, with the `ridges` options) and the stripe points on them
   // (AddCrossRidgeObjects). Needs find_ridges and the ambient images.
