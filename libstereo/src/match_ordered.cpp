@@ -34,14 +34,17 @@ class PrefixBest {
  public:
   void Reset(int size) { tree_.assign(size + 1, {0.0, -1}); }
   void Update(int rank, double value, int item) {  // rank >= 1
-    for (int r = rank; r < static_cast<int>(tree_.size()); r += r & -r) {
-      if (value > tree_[r].first) tree_[r] = {value, item};
+    std::pair<double, int>* const tree = tree_.data();
+    const int size = static_cast<int>(tree_.size());
+    for (int r = rank; r < size; r += r & -r) {
+      if (value > tree[r].first) tree[r] = {value, item};
     }
   }
   std::pair<double, int> Query(int rank) const {  // best over ranks 1..rank
+    const std::pair<double, int>* const tree = tree_.data();
     std::pair<double, int> best{0.0, -1};
     for (int r = rank; r > 0; r -= r & -r) {
-      if (tree_[r].first > best.first) best = tree_[r];
+      if (tree[r].first > best.first) best = tree[r];
     }
     return best;
   }
@@ -129,19 +132,25 @@ class BandVoter {
   // the keys spare the comparisons a load from each segment's rows.
   int Rank(std::span<const SegmentSummary> segments, std::vector<int>& ids, int y,
            std::vector<int>& rank_of) {
-    keys_.clear();
-    for (const int id : ids) {
+    // (x, id) before (x', id') as std::pair orders them, for the finite x the matcher admits.
+    auto before = [](const std::pair<float, int>& a, const std::pair<float, int>& b) {
+      return a.first < b.first || (a.first == b.first && a.second < b.second);
+    };
+    const std::size_t n = ids.size();
+    keys_.resize(n);
+    std::pair<float, int>* const keys = keys_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int id = ids[i];
       const std::pair<float, int> key{segments[id].XAt(y), id};
-      std::size_t k = keys_.size();
-      keys_.push_back(key);
-      for (; k > 0 && key < keys_[k - 1]; --k) keys_[k] = keys_[k - 1];
-      keys_[k] = key;
+      std::size_t k = i;
+      for (; k > 0 && before(key, keys[k - 1]); --k) keys[k] = keys[k - 1];
+      keys[k] = key;
     }
-    for (std::size_t k = 0; k < keys_.size(); ++k) {
-      ids[k] = keys_[k].second;
-      rank_of[keys_[k].second] = static_cast<int>(k) + 1;
+    for (std::size_t k = 0; k < n; ++k) {
+      ids[k] = keys[k].second;
+      rank_of[keys[k].second] = static_cast<int>(k) + 1;
     }
-    return static_cast<int>(ids.size());
+    return static_cast<int>(n);
   }
 
   // Rows are image rows: a component's span a few hundred. Sorting them through a bitmap or a
@@ -193,50 +202,61 @@ class BandVoter {
   }
 
   void VoteInBand(int y, int rows) {
-    ++stamp_;
+    // The members' arrays as locals: the stores below are to ints, which the compiler would
+    // otherwise have to assume may change stamp_ or the sizes it reads.
+    const int stamp = ++stamp_;
+    const SegmentPair* const candidates = candidates_.data();
+    int* const seen_left = seen_left_.data();
+    int* const seen_right = seen_right_.data();
     left_ids_.clear();
     right_ids_.clear();
     for (const Live& l : active_) {
-      const SegmentPair& c = candidates_[l.candidate];
-      if (seen_left_[c.left] != stamp_) seen_left_[c.left] = stamp_, left_ids_.push_back(c.left);
-      if (seen_right_[c.right] != stamp_) {
-        seen_right_[c.right] = stamp_;
+      const SegmentPair& c = candidates[l.candidate];
+      if (seen_left[c.left] != stamp) seen_left[c.left] = stamp, left_ids_.push_back(c.left);
+      if (seen_right[c.right] != stamp) {
+        seen_right[c.right] = stamp;
         right_ids_.push_back(c.right);
       }
     }
     const int left_count = Rank(left_, left_ids_, y, rank_left_);
     const int right_count = Rank(right_, right_ids_, y, rank_right_);
+    const int* const rank_left = rank_left_.data();
+    const int* const rank_right = rank_right_.data();
     // Sweep by left rank (a counting sort); within one left rank by decreasing right rank, so
     // that no chain holds two pairs of one left segment.
     bucket_.assign(left_count + 2, 0);
-    for (const Live& l : active_) ++bucket_[rank_left_[candidates_[l.candidate].left] + 1];
-    for (int r = 1; r < left_count + 2; ++r) bucket_[r] += bucket_[r - 1];
-    band_.resize(active_.size());
-    for (const Live& l : active_) {
-      band_[bucket_[rank_left_[candidates_[l.candidate].left]]++] = l.candidate;
-    }
-    auto right_rank = [&](int k) { return rank_right_[candidates_[k].right]; };
-    for (std::size_t begin = 0; begin < band_.size();) {
+    int* const bucket = bucket_.data();
+    for (const Live& l : active_) ++bucket[rank_left[candidates[l.candidate].left] + 1];
+    for (int r = 1; r < left_count + 2; ++r) bucket[r] += bucket[r - 1];
+    const std::size_t n = active_.size();
+    band_.resize(n);
+    int* const band = band_.data();
+    for (const Live& l : active_)
+      band[bucket[rank_left[candidates[l.candidate].left]]++] = l.candidate;
+    auto right_rank = [&](int k) { return rank_right[candidates[k].right]; };
+    for (std::size_t begin = 0; begin < n;) {
       std::size_t end = begin + 1;
-      const int rank = rank_left_[candidates_[band_[begin]].left];
-      while (end < band_.size() && rank_left_[candidates_[band_[end]].left] == rank) ++end;
+      const int rank = rank_left[candidates[band[begin]].left];
+      while (end < n && rank_left[candidates[band[end]].left] == rank) ++end;
       // Decreasing right rank (an insertion sort: a left segment has a few candidates).
       for (std::size_t i = begin + 1; i < end; ++i) {
-        const int item = band_[i], rank_of_item = right_rank(item);
+        const int item = band[i], rank_of_item = right_rank(item);
         std::size_t k = i;
-        for (; k > begin && right_rank(band_[k - 1]) < rank_of_item; --k) band_[k] = band_[k - 1];
-        band_[k] = item;
+        for (; k > begin && right_rank(band[k - 1]) < rank_of_item; --k) band[k] = band[k - 1];
+        band[k] = item;
       }
       begin = end;
     }
     best_.Reset(right_count);
-    for (const int k : band_) {
-      const int r = right_rank(k);
+    int* const previous = previous_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int k = band[i], r = right_rank(k);
       const auto [before, link] = best_.Query(r - 1);
-      previous_[k] = link;
-      best_.Update(r, before + (gate_ - candidates_[k].penalty), k);
+      previous[k] = link;
+      best_.Update(r, before + (gate_ - candidates[k].penalty), k);
     }
-    for (int k = best_.Query(right_count).second; k >= 0; k = previous_[k]) votes_[k] += rows;
+    double* const votes = votes_.data();
+    for (int k = best_.Query(right_count).second; k >= 0; k = previous[k]) votes[k] += rows;
   }
 
   std::span<const SegmentSummary> left_, right_;
