@@ -311,4 +311,15 @@ TEST(Segmentation, ARidgeLyingOnTheTableIsAThinObject) {
   stereo::Segmentation none = *first;
   stereo::AddRidgeObjects(std::vector{Ridge(0.50, 0.0, 0.03, 0.004)}, {}, none);
   EXPECT_EQ(none.blobs.size(), 1u);
+  // Two pieces 6 cm apart end to end, and a short one between them, within 3 cm of each: one
+  // straw from -12 to 8 cm. (Joined longest first, the short piece had joined the first piece
+  // only, and the straw was two objects.)
+  stereo::Segmentation bridged = *first;
+  stereo::AddRidgeObjects(
+      std::vector{Ridge(0.50, -0.12, -0.04, 0.004), Ridge(0.50, 0.02, 0.08, 0.004),
+                  Ridge(0.50, -0.015, 0.015, 0.004)},
+      {}, bridged);
+  ASSERT_EQ(bridged.blobs.size(), 2u);
+  EXPECT_NEAR(bridged.blobs[1].size.x(), 0.20, 1e-6);
+  EXPECT_NEAR(bridged.blobs[1].centroid.y(), -0.02, 1e-6);
 }

@@ -222,7 +222,8 @@ struct LineObject {
 
 // Pieces of thin objects (indices into `points`), longest first; a piece whose points do not all
 // lie within thin_line_band_m of its own line is dropped, and a piece on an object's line (every
-// point within the band) whose span comes within 3 cm of the object's joins it.
+// point within the band) whose span comes within 3 cm of the object's joins it, and every other
+// object it so fits.
 std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& points,
                                        std::vector<std::vector<int>> pieces,
                                        const SegmentationOptions& options) {
@@ -240,8 +241,10 @@ std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& point
                                  options.thin_line_band_m;
     }
     if (!straight) continue;
-    bool joined = false;
-    for (std::size_t o = 0; o < objects.size() && !joined; ++o) {
+    // Every object the piece fits: it joins them all (a piece between two pieces of one straw,
+    // each more than 3 cm from the other, bridges them).
+    std::vector<std::size_t> fits;
+    for (std::size_t o = 0; o < objects.size(); ++o) {
       const Blob& f = objects[o].blob;
       const Eigen::Vector2d f_axis(std::cos(f.yaw), std::sin(f.yaw));
       const Eigen::Vector2d f_normal(-f_axis.y(), f_axis.x());
@@ -253,14 +256,20 @@ std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& point
         lo = std::min(lo, f_axis.dot(d)), hi = std::max(hi, f_axis.dot(d));
       }
       const double half = 0.5 * f.size.x();
-      if (on_line && lo < half + kJoin && hi > -half - kJoin) {
-        std::vector<int>& members = objects[o].members;
-        members.insert(members.end(), piece.begin(), piece.end());
-        objects[o].blob = ThinBlob(points, members, 0, options.table_z);
-        joined = true;
-      }
+      if (on_line && lo < half + kJoin && hi > -half - kJoin) fits.push_back(o);
     }
-    if (!joined) objects.push_back({std::move(piece), line});
+    if (fits.empty()) {
+      objects.push_back({std::move(piece), line});
+      continue;
+    }
+    std::vector<int>& members = objects[fits.front()].members;
+    members.insert(members.end(), piece.begin(), piece.end());
+    for (std::size_t k = fits.size(); k-- > 1;) {
+      std::vector<int>& other = objects[fits[k]].members;
+      members.insert(members.end(), other.begin(), other.end());
+      objects.erase(objects.begin() + static_cast<std::ptrdiff_t>(fits[k]));
+    }
+    objects[fits.front()].blob = ThinBlob(points, members, 0, options.table_z);
   }
   return objects;
 }
