@@ -205,8 +205,8 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
         joined.Join(i, previous[i]);
       }
     }
-    std::vector<int>
-        group_begin;  // cell c's groups: group_begin[cell_group[c] .. cell_group[c + 1])
+    // Cell c's groups start at group_begin[cell_group[c]] .. group_begin[cell_group[c + 1] - 1].
+    std::vector<int> group_begin;
     std::vector<int> cell_group(static_cast<std::size_t>(cells) + 1);
     group_begin.reserve(static_cast<std::size_t>(cells) + 1);
     for (int c = 0; c < cells; ++c) {
@@ -487,7 +487,7 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
   }
   const std::vector<int> root = Cluster(points, previous, options.cluster_radius_m, tangents,
                                         options.cluster_max_along_stripe_m);
-  // Members of each cluster, by representative (a cell number below n), in point order: a
+  // Members of each cluster, by representative (a cell or point number below n), in point order: a
   // counting sort into one list.
   std::vector<int> first(static_cast<std::size_t>(n) + 1, 0);
   for (int i = 0; i < n; ++i) ++first[root[i] + 1];

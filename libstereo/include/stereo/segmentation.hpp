@@ -5,9 +5,11 @@
 // Euclidean measure into objects, and the angle of each object to the world X axis is computed.
 // The paper clusters the end points E+- of each 3D segment; here every point above the table is
 // clustered (end points alone lose thin objects whose stripes are a few rows long), with the
-// points of one polyline that are consecutive and close joined from the start. Table points are
-// removed by the known table height. Neighbours are found through a hash grid whose cell is the
-// clustering radius, and joined with union-find: O(n) for the few thousand points of a frame.
+// points of one polyline that are consecutive and close joined from the start; points of
+// different stripes are joined only side by side (cluster_max_along_stripe_m: two objects in a
+// row along the stripes stay apart). Table points are removed by the known table height.
+// Neighbours are found through a hash grid whose cell is the clustering radius, and joined with
+// union-find: O(n) for the few thousand points of a frame.
 // Per blob: the minimum-area rectangle of its points' footprint on the table (OpenCV's
 // minAreaRect) gives the yaw (its own x axis to world X, in (-pi/2, pi/2]) and the size along
 // its own x and y; the height above the table is the highest point's. World frame, metres,
