@@ -1,6 +1,6 @@
 // The row scan's vector versions against the scalar rule, on random rows of every width near the
 // vector sizes (the last block overlaps the one before it) and every radius the options allow
-// to be small.
+// to be small; the 3-row average's versions against its formula.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -85,6 +85,35 @@ TEST(StripeScan, EveryVersionFindsTheScalarRulesCandidates) {
     }
   }
   EXPECT_GT(candidates, rows);  // the rows did hold candidates
+}
+
+TEST(StripeScan, EveryAverageRowVersionIsTheRoundedMeanOfThree) {
+  // Every width near the vector sizes (the last block overlaps), random rows and the extremes
+  // (all 0, all 255, sums whose thirds round either way).
+  std::vector<stereo::stripe_scan::AverageRowFunction> versions{
+      &stereo::stripe_scan::AverageRowPortable};
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) versions.push_back(&stereo::stripe_scan::AverageRowAvx2);
+#endif
+  std::mt19937 rng(761);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (int width : {1, 15, 16, 17, 31, 32, 33, 47, 63, 64, 65, 640, 641}) {
+    for (int trial = 0; trial < 8; ++trial) {
+      std::vector<std::uint8_t> a(width), b(width), c(width), want(width);
+      for (int x = 0; x < width; ++x) {
+        a[x] = static_cast<std::uint8_t>(trial == 0 ? 255 : trial == 1 ? 0 : byte(rng));
+        b[x] = static_cast<std::uint8_t>(trial == 0 ? 255 : trial == 1 ? x % 3 : byte(rng));
+        c[x] = static_cast<std::uint8_t>(trial == 0 ? 254 : byte(rng));
+        want[x] = static_cast<std::uint8_t>((a[x] + b[x] + c[x] + 1) / 3);
+      }
+      for (const auto average : versions) {
+        std::vector<std::uint8_t> got(width);
+        average(a.data(), b.data(), c.data(), width, got.data());
+        ASSERT_EQ(got, want) << "width " << width << " trial " << trial;
+      }
+    }
+  }
+  EXPECT_NE(stereo::stripe_scan::SelectAverageRow(), nullptr);
 }
 
 TEST(StripeScan, SelectsAVersionThisCpuRuns) {

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <opencv2/core.hpp>
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "stripe_scan.hpp"
@@ -63,31 +62,13 @@ StripeExtractionOptions RidgeExtractionOptions() {
   return options;
 }
 
-// (a + b + c + 1) / 3 is computed as (s * 0xAAAB) >> 17, which is exact for every 16-bit s.
 cv::Mat AverageThreeRows(const cv::Mat& image) {
   if (image.empty() || image.type() != CV_8UC1) return image;
   const cv::Mat1b in = image;
   cv::Mat1b averaged(in.size());
-  const int width = in.cols;
+  const stripe_scan::AverageRowFunction average = stripe_scan::SelectAverageRow();
   for (int y = 0; y < in.rows; ++y) {
-    const std::uint8_t* const a = in[std::max(y - 1, 0)];
-    const std::uint8_t* const b = in[y];
-    const std::uint8_t* const c = in[std::min(y + 1, in.rows - 1)];
-    std::uint8_t* const o = averaged[y];
-    int x = 0;
-#if CV_SIMD128
-    const cv::v_uint16x8 one = cv::v_setall_u16(1), magic = cv::v_setall_u16(0xAAAB);
-    for (; x + 16 <= width; x += 16) {
-      cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
-      cv::v_expand(cv::v_load(a + x), a0, a1);
-      cv::v_expand(cv::v_load(b + x), b0, b1);
-      cv::v_expand(cv::v_load(c + x), c0, c1);
-      const cv::v_uint16x8 low = cv::v_mul_hi(a0 + b0 + c0 + one, magic) >> 1;
-      const cv::v_uint16x8 high = cv::v_mul_hi(a1 + b1 + c1 + one, magic) >> 1;
-      cv::v_store(o + x, cv::v_pack(low, high));
-    }
-#endif
-    for (; x < width; ++x) o[x] = static_cast<std::uint8_t>((a[x] + b[x] + c[x] + 1) / 3);
+    average(in[std::max(y - 1, 0)], in[y], in[std::min(y + 1, in.rows - 1)], in.cols, averaged[y]);
   }
   return averaged;
 }

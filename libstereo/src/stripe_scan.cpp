@@ -50,6 +50,31 @@ int ScanRowPortable(const std::uint8_t* stripes, const std::uint8_t* ambient, in
   return ScanScalar(d, x, hi, radius, threshold, xs, count);
 }
 
+void AverageRowPortable(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c,
+                        int width, std::uint8_t* out) {
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_uint16x8 one = cv::v_setall_u16(1), magic = cv::v_setall_u16(0xAAAB);
+  for (; x + 16 <= width; x += 16) {
+    cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
+    cv::v_expand(cv::v_load(a + x), a0, a1);
+    cv::v_expand(cv::v_load(b + x), b0, b1);
+    cv::v_expand(cv::v_load(c + x), c0, c1);
+    const cv::v_uint16x8 low = cv::v_mul_hi(a0 + b0 + c0 + one, magic) >> 1;
+    const cv::v_uint16x8 high = cv::v_mul_hi(a1 + b1 + c1 + one, magic) >> 1;
+    cv::v_store(out + x, cv::v_pack(low, high));
+  }
+#endif
+  for (; x < width; ++x) out[x] = static_cast<std::uint8_t>((a[x] + b[x] + c[x] + 1) / 3);
+}
+
+AverageRowFunction SelectAverageRow() {
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &AverageRowAvx2;
+#endif
+  return &AverageRowPortable;
+}
+
 SmallStepsFunction SelectSmallSteps() {
 #if defined(HMI_STRIPE_SCAN_AVX2)
   if (__builtin_cpu_supports("avx2")) return &SmallStepsAvx2;

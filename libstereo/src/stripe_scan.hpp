@@ -60,6 +60,19 @@ void TransposeAvx2(const std::uint8_t* src, std::size_t src_step, int rows, int 
 #endif
 TransposeFunction SelectTranspose();
 
+// One row of the ambient images' 3-row average (AverageThreeRows, stereo/perception.hpp):
+// out[x] = (a[x] + b[x] + c[x] + 1) / 3, computed as (s * 0xAAAB) >> 17, which is exact for every
+// 16-bit s. Both versions give the same bytes.
+using AverageRowFunction = void (*)(const std::uint8_t* a, const std::uint8_t* b,
+                                    const std::uint8_t* c, int width, std::uint8_t* out);
+void AverageRowPortable(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c,
+                        int width, std::uint8_t* out);
+#if defined(HMI_STRIPE_SCAN_AVX2)
+void AverageRowAvx2(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int width,
+                    std::uint8_t* out);
+#endif
+AverageRowFunction SelectAverageRow();
+
 // The scalar rule for x in [from, to), for rows too short for one vector.
 inline int ScanScalar(const std::uint8_t* d, int from, int to, int radius, std::uint8_t threshold,
                       std::int32_t* xs, int count) {

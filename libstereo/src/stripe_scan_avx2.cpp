@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <utility>
 
 #include "stripe_scan.hpp"
 
@@ -211,6 +212,41 @@ void TransposeAvx2(const std::uint8_t* src, std::size_t src_step, int rows, int 
     for (int x = y < full_rows ? full_cols : 0; x < cols; ++x) {
       dst[static_cast<std::size_t>(x) * dst_step + y] = row[x];
     }
+  }
+}
+
+}  // namespace stereo::stripe_scan
+
+namespace stereo::stripe_scan {
+
+// 32 pixels at a time, widened to 16 bits; the last block overlaps the one before it (each output
+// depends on its own column only).
+void AverageRowAvx2(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int width,
+                    std::uint8_t* out) {
+  if (width < 32) {
+    AverageRowPortable(a, b, c, width, out);
+    return;
+  }
+  const __m256i one = _mm256_set1_epi16(1);
+  const __m256i magic = _mm256_set1_epi16(static_cast<short>(0xAAAB));
+  auto widen = [](const std::uint8_t* p, int at) {
+    return std::pair{
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + at))),
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + at + 16)))};
+  };
+  for (int x = 0; x < width; x += 32) {
+    x = std::min(x, width - 32);
+    const auto [a0, a1] = widen(a, x);
+    const auto [b0, b1] = widen(b, x);
+    const auto [c0, c1] = widen(c, x);
+    const __m256i s0 = _mm256_add_epi16(_mm256_add_epi16(a0, b0), _mm256_add_epi16(c0, one));
+    const __m256i s1 = _mm256_add_epi16(_mm256_add_epi16(a1, b1), _mm256_add_epi16(c1, one));
+    const __m256i q0 = _mm256_srli_epi16(_mm256_mulhi_epu16(s0, magic), 1);
+    const __m256i q1 = _mm256_srli_epi16(_mm256_mulhi_epu16(s1, magic), 1);
+    // The pack works within 128-bit lanes: put the quadwords back in order.
+    const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi16(q0, q1), 0xD8);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + x), packed);
+    if (x == width - 32) break;
   }
 }
 
