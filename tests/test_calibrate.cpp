@@ -8,12 +8,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <set>
-#include <tuple>
 
 #include "calibrate_fixtures.hpp"
 #include "stereo/calibrate.hpp"
-#include "stereo/scene.hpp"
 
 namespace {
 
@@ -23,7 +20,6 @@ using stereo::CalibrationOptions;
 using stereo::testing::ExpectRejectionSettledAndConsistent;
 using stereo::testing::OpenCvSampleFolder;
 using stereo::testing::OpenCvSampleNumbers;
-using stereo::testing::SyntheticRig;
 
 const stereo::Chessboard kSampleBoard{9, 6, 0.025};
 const cv::Size kSampleSize(640, 480);

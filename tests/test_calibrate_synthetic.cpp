@@ -9,6 +9,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <set>
+#include <tuple>
 
 #include "calibrate_fixtures.hpp"
 #include "stereo/calibrate.hpp"
