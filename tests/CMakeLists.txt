@@ -5,15 +5,19 @@ include(GoogleTest)
 
 add_custom_target(hmi_tests)
 
-# hmi_add_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, its tests known to ctest.
+# hmi_add_test(NAME SOURCES... LIBS libs... [TIMEOUT seconds]): one GoogleTest binary, its tests
+# known to ctest, each allowed TIMEOUT seconds (default 300).
 function(hmi_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     HMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HMI_BINARY_DIR="${PROJECT_BINARY_DIR}")
   hmi_project_target(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
   add_dependencies(hmi_tests ${name})
 endfunction()
 
