@@ -280,6 +280,79 @@ inline const std::vector<std::string>& OutOfGrammarTuning() {
   };
   return kSet;
 }
+// A near-miss tuning addition (2026-12-13, fourth round), for the tuning voices (flite awb,
+// espeak-ng en-us): 30 + 30 sentences; out of grammar: 23 near misses (a command with one or two
+// words the grammar lacks, the kind the held-out sets showed hardest) and 7 questions and chatter.
+inline const std::vector<std::string>& InGrammarNearMissTuning() {
+  static const std::vector<std::string> kSet = {
+      "put the can on the book",
+      "put that next to the box",
+      "move the bottle there",
+      "move this into my cup",
+      "bring the straw onto the plate",
+      "bring that there",
+      "carry the spoon here",
+      "carry my cup next to the book",
+      "place the plate on the box",
+      "place this there",
+      "set the spoon into the cup",
+      "set the book here",
+      "pick up the bottle",
+      "pick the can up",
+      "pick up this spoon",
+      "take the spoon",
+      "take this bottle",
+      "lift the book",
+      "grasp the can",
+      "give me the straw",
+      "give the box to me",
+      "hand me the spoon",
+      "hand the cup to me",
+      "pour the bottle into the cup",
+      "pour that into my cup",
+      "that is a box",
+      "this is a plate",
+      "a lid is a plate",
+      "a fork is a spoon",
+      "that is a can",
+  };
+  return kSet;
+}
+inline const std::vector<std::string>& OutOfGrammarNearMissTuning() {
+  static const std::vector<std::string> kSet = {
+      "pick up the cushion",
+      "put the spoon in the dishwasher",
+      "hand me the screwdriver",
+      "give me the sugar",
+      "take the trash",
+      "move the box onto the desk",
+      "bring the plate downstairs",
+      "put the cup behind the book",
+      "lift the bucket",
+      "carry the bottle into the garage",
+      "place the book by the box",
+      "set the can below the plate",
+      "pour the tea into my cup",
+      "grasp the rope",
+      "give me the honey",
+      "pick up the shirt",
+      "hand me my hat",
+      "take the ticket",
+      "move the spoon away from me",
+      "bring the cup slowly",
+      "put the plate between the boxes",
+      "push the box",
+      "hold the cup",
+      "what day is it",
+      "someone knocked at the door",
+      "merry christmas",
+      "the car will not start",
+      "lunch smells good",
+      "sorry about that",
+      "how old are you",
+  };
+  return kSet;
+}
 inline const std::vector<std::string>& OutOfGrammarHeldOut() {
   static const std::vector<std::string> kSet = {
       "good morning everybody",

@@ -37,7 +37,7 @@ TEST(SpeechGrammar, EveryCommandFormIsASentence) {
   for (const auto* set :
        {&plan::testing::CommandCorpus(), &plan::testing::InGrammarTuning(),
         &plan::testing::InGrammarHeldOut(), &plan::testing::InGrammarFreshHeldOut(),
-        &plan::testing::InGrammarThirdHeldOut()}) {
+        &plan::testing::InGrammarThirdHeldOut(), &plan::testing::InGrammarNearMissTuning()}) {
     for (const std::string& s : *set) EXPECT_TRUE(typed.Say(s).understood) << s;
   }
 }
@@ -48,7 +48,8 @@ TEST(SpeechGrammar, OutOfGrammarSentencesAreNotSentences) {
   const Typed typed(LoadBundled());
   for (const auto* set :
        {&plan::testing::OutOfGrammarTuning(), &plan::testing::OutOfGrammarHeldOut(),
-        &plan::testing::OutOfGrammarFreshHeldOut(), &plan::testing::OutOfGrammarThirdHeldOut()}) {
+        &plan::testing::OutOfGrammarFreshHeldOut(), &plan::testing::OutOfGrammarThirdHeldOut(),
+        &plan::testing::OutOfGrammarNearMissTuning()}) {
     for (const std::string& s : *set) {
       const plan::Utterance u = typed.Say(s);
       EXPECT_FALSE(u.understood) << s;
