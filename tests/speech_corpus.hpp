@@ -618,4 +618,79 @@ inline const std::vector<std::string>& OutOfGrammarThirdHeldOut() {
   return kSet;
 }
 
+// A fourth held-out set, written 2026-12-13 (fourth round) before anything was measured on it and
+// before any rule of that round was tried, after the first three had been seen: 30 + 30 new
+// sentences for the second and third sets' four voices; out of grammar: 24 near misses (a command
+// with a word the grammar lacks) and 6 questions and chatter, with words no other set uses.
+inline const std::vector<std::string>& InGrammarFourthHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put the spoon next to my cup",
+      "put this on the box",
+      "move the straw here",
+      "move my cup into the box",
+      "bring the plate there",
+      "bring this onto the book",
+      "carry that next to the plate",
+      "carry the bottle there",
+      "place the book into the box",
+      "place the spoon here",
+      "set the straw there",
+      "set my cup on the plate",
+      "pick up the plate",
+      "pick the box up",
+      "pick up that spoon",
+      "take the plate",
+      "take that bottle",
+      "lift the spoon",
+      "grasp the book",
+      "give me the plate",
+      "give the book to me",
+      "hand me the can",
+      "hand the straw to me",
+      "pour the can into that cup",
+      "pour my cup into the bottle",
+      "that is a book",
+      "this is a can",
+      "a pot is a bottle",
+      "a tin is a can",
+      "this is an orange",
+  };
+  return kSet;
+}
+inline const std::vector<std::string>& OutOfGrammarFourthHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "pick up the pillow",
+      "put the spoon in the drawer",
+      "hand me the hammer",
+      "give me the blanket",
+      "take the candle",
+      "move the bottle onto the counter",
+      "bring the book upstairs",
+      "put the cup beside the plate",
+      "lift the suitcase",
+      "carry the box outside",
+      "place the can near the book",
+      "set the plate beneath the box",
+      "pour the soda into my cup",
+      "grasp the handle",
+      "give me the ladle",
+      "pick up the sock",
+      "hand me my jacket",
+      "take the umbrella",
+      "move the cup toward me",
+      "bring the bottle quickly",
+      "put the book against the box",
+      "drop the spoon",
+      "fetch the cup",
+      "put the straw into the blue cup",
+      "why is the sky blue",
+      "who wrote this song",
+      "happy birthday grandma",
+      "the engine sounds strange",
+      "is breakfast ready",
+      "excuse me sir",
+  };
+  return kSet;
+}
+
 }  // namespace plan::testing
