@@ -59,6 +59,11 @@ StripeExtractionOptions RidgeExtractionOptions() {
   options.noise_k = 4.0;
   options.min_threshold_dn = 9.0;
   options.min_length = 20;
+  // A ridge is a line at any angle, not a nearly vertical stripe: 2 px a row follows lines down
+  // to 27 degrees from the rows (the cross-ridge pass, on the transposed image, the rest), so
+  // diagonal straws are found whole by both passes (tuning sets: 1.5 px lost 4 straws at 40 to
+  // 65 degrees; 1.75 to 2.25 px all score the same).
+  options.max_step_px = 2.0;
   return options;
 }
 

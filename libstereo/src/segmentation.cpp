@@ -411,6 +411,8 @@ Expected<void> SegmentationOptions::Validate() const {
   if (!(ridge_min_share >= 0.0 && ridge_min_share <= 1.0))
     return Unexpected("ridge_min_share must be in [0, 1]");
   if (!(ridge_min_length_m >= 0.0)) return Unexpected("ridge_min_length_m must be >= 0");
+  if (!(ridge_join_gap_m >= 0.0 && ridge_join_gap_m < 1.0))
+    return Unexpected("ridge_join_gap_m must be in [0, 1) metres");
   return {};
 }
 

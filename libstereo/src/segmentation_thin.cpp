@@ -222,14 +222,13 @@ struct LineObject {
 
 // Pieces of thin objects (indices into `points`), longest first; a piece whose points do not all
 // lie within thin_line_band_m of its own line is dropped, and a piece on an object's line (every
-// point within the band) whose span comes within 3 cm of the object's joins it, and every other
-// object it so fits.
+// point within the band) whose span comes within ridge_join_gap_m of the object's joins it, and
+// every other object it so fits.
 std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& points,
                                        std::vector<std::vector<int>> pieces,
                                        const SegmentationOptions& options) {
   std::stable_sort(pieces.begin(), pieces.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });
-  constexpr double kJoin = 0.03;
   std::vector<LineObject> objects;
   for (std::vector<int>& piece : pieces) {
     const Blob line = ThinBlob(points, piece, 0, options.table_z);
@@ -242,7 +241,7 @@ std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& point
     }
     if (!straight) continue;
     // Every object the piece fits: it joins them all (a piece between two pieces of one straw,
-    // each more than 3 cm from the other, bridges them).
+    // farther apart than the gap, bridges them).
     std::vector<std::size_t> fits;
     for (std::size_t o = 0; o < objects.size(); ++o) {
       const Blob& f = objects[o].blob;
@@ -256,7 +255,8 @@ std::vector<LineObject> JoinLinePieces(const std::vector<Eigen::Vector3d>& point
         lo = std::min(lo, f_axis.dot(d)), hi = std::max(hi, f_axis.dot(d));
       }
       const double half = 0.5 * f.size.x();
-      if (on_line && lo < half + kJoin && hi > -half - kJoin) fits.push_back(o);
+      const double gap = options.ridge_join_gap_m;
+      if (on_line && lo < half + gap && hi > -half - gap) fits.push_back(o);
     }
     if (fits.empty()) {
       objects.push_back({std::move(piece), line});
@@ -439,7 +439,9 @@ void AddCrossRidgeObjects(std::span<const StripeSegment> cross_ridges,
     first_point[l + 1] = first_point[l] + polylines[l].points.size();
   }
   // Per ridge, per polyline crossing it: the stripe points on it in no blob (flat indices) and the
-  // highest of them, which lies on the object's top, along its axis.
+  // one on the row nearest the ridge's centre there, which lies on the object's axis as the left
+  // camera sees it (the highest of them strays up to 2.5 rows to either side: 5 to 7 mm off the
+  // axis far from the cameras, which broke the line test).
   std::vector<Eigen::Vector3d> tops;
   std::vector<std::vector<int>> on_ridge;  // for each top, its crossing's points
   std::vector<std::vector<int>> pieces;
@@ -457,20 +459,23 @@ void AddCrossRidgeObjects(std::span<const StripeSegment> cross_ridges,
       if (n == 0 || line.y_first > y_hi || line.y_first + n - 1 < y_lo) continue;
       const StripeSegment& segment = left[static_cast<std::size_t>(line.left)];
       std::vector<int> points;
-      int top = -1;
+      int axis = -1;
+      double axis_rows = 0.0;
       for (int k = std::max(0, static_cast<int>(std::ceil(y_lo)) - line.y_first);
            k < n && line.y_first + k <= y_hi; ++k) {
         const int row = line.y_first + k;
         if (!segment.covers(row)) continue;
         const int column = static_cast<int>(std::lround(segment.x_at(row)));
-        if (!ridge.covers(column) || std::abs(row - ridge.x_at(column)) > cross.max_rows) continue;
+        if (!ridge.covers(column)) continue;
+        const double off = std::abs(row - ridge.x_at(column));
+        if (off > cross.max_rows) continue;
         const int flat = static_cast<int>(first_point[l]) + k;
         if (out.labels[static_cast<std::size_t>(flat)] >= 0) continue;
         points.push_back(flat);
-        if (top < 0 || line.points[k].z() > line.points[top].z()) top = k;
+        if (axis < 0 || off < axis_rows) axis = k, axis_rows = off;
       }
       if (points.empty()) continue;
-      const Eigen::Vector3d& p = line.points[top];
+      const Eigen::Vector3d& p = line.points[axis];
       clear = !clearance.Near(p);
       ridge_tops.push_back(p);
       ridge_points.push_back(std::move(points));

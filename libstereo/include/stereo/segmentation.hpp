@@ -107,6 +107,12 @@ struct SegmentationOptions {
   int ridge_min_points = 15;
   double ridge_min_share = 0.8;
   double ridge_min_length_m = 0.04;
+  // Pieces of one ridge (or cross ridge) that lie on one line (thin_line_band_m) with at most
+  // this gap between them end to end are one object. A faint straw's ridge breaks where the
+  // table's texture or a stripe's edge masks it, and the rows a piece keeps are only those both
+  // images cover, so gaps of 4 to 6 cm are common (tuning sets: 3 cm split 3 straws that 7 cm
+  // joins; 10 cm joins nothing more).
+  double ridge_join_gap_m = 0.07;
 
   Expected<void> Validate() const;
 };
@@ -117,8 +123,8 @@ struct SegmentationOptions {
 // brightness stands min_contrast_dn above the pixels 3 rows away on both sides (a line, not the
 // edge of a bright face) is a thin object when the stripe points on it (within max_rows rows of
 // it in the left image, in no blob) come from at least min_crossings polylines, the median of
-// the crossings' highest points lies between min_height_m and the segmentation's
-// ridge_max_height_m, the highest points lie along one line (thin_line_band_m) over at least
+// the crossings' points lies between min_height_m and the segmentation's ridge_max_height_m,
+// those points lie along one line (thin_line_band_m) over at least
 // ridge_min_length_m, and none comes within thin_clearance_m of a blob. Chosen on 200 scenes with
 // renderer seeds 5000..5199.
 struct CrossRidgeOptions {
