@@ -84,7 +84,11 @@ struct SegmentationOptions {
   double thin_min_height_m = 0.002;
   double thin_max_height_m = 0.03;  // taller left-over points are noise, not a thin object
   int thin_end_rows = 5;            // rows at either end of a polyline that are never raised
-  double thin_clearance_m = 0.02;   // raised points this close (XY) to a blob: its foot
+  // Raised points this close (XY) to a blob are its foot: a low object's edge (a book's) leaves
+  // raised table points 2 to 3 cm out, which made thin objects of 12 to 17 points (tuning sets
+  // 5000.., 6000.., 6200..: 2 cm 183 + 186 + 184 scenes whole, 2.5 cm 184 + 187 + 184, 3 cm the
+  // same with one spurious blob fewer, 3.5 cm 181 on the third).
+  double thin_clearance_m = 0.025;
   double thin_cluster_radius_m = 0.06;
   int thin_min_points = 12;
   int thin_min_polylines = 3;            // stripes crossing it
