@@ -25,12 +25,14 @@ hmi_library(stereo
   src/triangulate.cpp
   src/truth.cpp
 )
-# The AVX2 row scan of stripe extraction and rectified triangulation, used where the CPU has AVX2
+# The AVX2 row scan of stripe extraction, rectified triangulation and the thin-object pass's line
+# count, used where the CPU has AVX2
 # (chosen at run time).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(stereo PRIVATE src/stripe_scan_avx2.cpp src/triangulate_avx2.cpp)
+  target_sources(stereo PRIVATE src/stripe_scan_avx2.cpp src/triangulate_avx2.cpp
+                                src/segmentation_avx2.cpp)
   set_source_files_properties(src/stripe_scan_avx2.cpp src/triangulate_avx2.cpp
-                              PROPERTIES COMPILE_OPTIONS -mavx2)
+                              src/segmentation_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
   target_compile_definitions(stereo PRIVATE HMI_STRIPE_SCAN_AVX2)
 endif()
 target_link_libraries(stereo

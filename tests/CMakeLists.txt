@@ -70,6 +70,10 @@ hmi_add_test(test_rectify SOURCES test_rectify.cpp LIBS stereo::stereo synth::sy
 hmi_add_test(test_perception_input SOURCES test_perception_input.cpp
   LIBS stereo::stereo synth::synth opencv_imgproc)
 hmi_add_test(test_segmentation SOURCES test_segmentation.cpp LIBS stereo::stereo)
+target_include_directories(test_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/libstereo/src)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_definitions(test_segmentation PRIVATE HMI_STRIPE_SCAN_AVX2)
+endif()
 hmi_add_test(test_cross_ridges SOURCES test_cross_ridges.cpp LIBS stereo::stereo)
 
 # Calibration (stereo::calib) and stereo-calib; OpenCV's sample images come from opencv-doc.

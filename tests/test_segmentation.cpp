@@ -11,6 +11,7 @@
 #include <optional>
 #include <random>
 
+#include "segmentation_internal.hpp"
 #include "stereo/segmentation.hpp"
 
 namespace {
@@ -322,4 +323,41 @@ TEST(Segmentation, ARidgeLyingOnTheTableIsAThinObject) {
   ASSERT_EQ(bridged.blobs.size(), 2u);
   EXPECT_NEAR(bridged.blobs[1].size.x(), 0.20, 1e-6);
   EXPECT_NEAR(bridged.blobs[1].centroid.y(), -0.02, 1e-6);
+}
+
+TEST(Segmentation, EveryBandCountVersionCountsWhatTheFormulaDoes) {
+  // The thin pass's line count: random points and lines, every length near the vector size (the
+  // tail is scalar), and points exactly on the band's edges, against |n . (p - c)| <= band.
+  using stereo::segmentation_internal::CountInBandFunction;
+  std::vector<CountInBandFunction> versions{&stereo::segmentation_internal::CountInBandPortable};
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) {
+    versions.push_back(&stereo::segmentation_internal::CountInBandAvx2);
+  }
+#endif
+  std::mt19937 rng(3907);
+  std::uniform_real_distribution<double> coordinate(-0.2, 0.2), angle(0.0, std::numbers::pi);
+  const double band = 0.005;
+  for (int n : {0, 1, 3, 4, 5, 7, 8, 9, 63, 64, 65, 700}) {
+    for (int trial = 0; trial < 6; ++trial) {
+      const Eigen::Vector2d point(coordinate(rng), coordinate(rng));
+      const double a = trial == 0 ? 0.0 : angle(rng);
+      const Eigen::Vector2d normal(-std::sin(a), std::cos(a));
+      std::vector<double> x(n), y(n);
+      int want = 0;
+      for (int k = 0; k < n; ++k) {
+        // Trial 0: a horizontal line and points at distances 0, +-band and just beyond it.
+        const double edge[] = {0.0, band, -band, std::nextafter(band, 1.0), -0.5 * band};
+        x[k] = trial == 0 ? point.x() + coordinate(rng) : coordinate(rng);
+        y[k] = trial == 0 ? point.y() + edge[k % 5] : coordinate(rng);
+        const double v = normal.x() * (x[k] - point.x()) + normal.y() * (y[k] - point.y());
+        want += std::abs(v) <= band ? 1 : 0;
+      }
+      for (const CountInBandFunction count : versions) {
+        EXPECT_EQ(count(x.data(), y.data(), n, point, normal, band), want)
+            << "n " << n << " trial " << trial;
+      }
+    }
+  }
+  EXPECT_NE(stereo::segmentation_internal::SelectCountInBand(), nullptr);
 }

@@ -32,6 +32,17 @@ std::vector<int> Cluster(const std::vector<Eigen::Vector3d>& points,
 Blob MakeBlob(const std::vector<Eigen::Vector3d>& points, std::span<const int> members, int id,
               double table_z);
 
+// How many of the n points (x[k], y[k]) lie within `band` of the line through `point` with unit
+// `normal`: |normal . (p - point)| <= band. The AVX2 version (segmentation_avx2.cpp, where the
+// CPU has it) gives the portable one's count exactly; CountInBand is whichever the CPU runs.
+int CountInBandPortable(const double* x, const double* y, int n, const Eigen::Vector2d& point,
+                        const Eigen::Vector2d& normal, double band);
+int CountInBandAvx2(const double* x, const double* y, int n, const Eigen::Vector2d& point,
+                    const Eigen::Vector2d& normal, double band);
+using CountInBandFunction = int (*)(const double*, const double*, int, const Eigen::Vector2d&,
+                                    const Eigen::Vector2d&, double);
+CountInBandFunction SelectCountInBand();
+
 // The second pass (see stereo/segmentation.hpp): thin objects among the points the first pass
 // left (labels -1), appended to out.blobs (their points labelled) and counted in
 // out.thin_objects.

@@ -128,6 +128,15 @@ std::vector<int> AlongBestLine(const std::vector<Eigen::Vector3d>& raised,
       start = k + 1;
     }
   }
+  // Every line through two centres, counted over the members laid out in two arrays (the count
+  // is O(centres^2 members): a cluster of raised table points in clutter has 100 centres and 700
+  // members, and the count is then most of the frame's segmentation).
+  std::vector<double> xs(members.size()), ys(members.size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    xs[k] = raised[members[k]].x(), ys[k] = raised[members[k]].y();
+  }
+  static const CountInBandFunction count_in_band = SelectCountInBand();
+  const int m = static_cast<int>(members.size());
   int best_count = 0;
   Eigen::Vector2d best_point = Eigen::Vector2d::Zero(), best_normal = Eigen::Vector2d::Zero();
   for (std::size_t a = 0; a < centres.size(); ++a) {
@@ -136,10 +145,7 @@ std::vector<int> AlongBestLine(const std::vector<Eigen::Vector3d>& raised,
       const double length = direction.norm();
       if (!(length > band)) continue;
       const Eigen::Vector2d normal(-direction.y() / length, direction.x() / length);
-      int count = 0;
-      for (const int i : members) {
-        count += std::abs(normal.dot(raised[i].head<2>() - centres[a])) <= band ? 1 : 0;
-      }
+      const int count = count_in_band(xs.data(), ys.data(), m, centres[a], normal, band);
       if (count > best_count) best_count = count, best_point = centres[a], best_normal = normal;
     }
   }
@@ -359,6 +365,23 @@ void FindThinObjects(std::span<const StripePolyline> polylines, const Segmentati
     out.blobs.push_back(blob);
     ++out.thin_objects;
   }
+}
+
+int CountInBandPortable(const double* x, const double* y, int n, const Eigen::Vector2d& point,
+                        const Eigen::Vector2d& normal, double band) {
+  int count = 0;
+  for (int k = 0; k < n; ++k) {
+    const double v = normal.x() * (x[k] - point.x()) + normal.y() * (y[k] - point.y());
+    count += std::abs(v) <= band ? 1 : 0;
+  }
+  return count;
+}
+
+CountInBandFunction SelectCountInBand() {
+#if defined(HMI_STRIPE_SCAN_AVX2)
+  if (__builtin_cpu_supports("avx2")) return &CountInBandAvx2;
+#endif
+  return &CountInBandPortable;
 }
 
 }  // namespace stereo::segmentation_internal
