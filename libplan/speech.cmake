@@ -25,6 +25,7 @@ set(HMI_SPEECH_MODEL_DIR /usr/share/pocketsphinx/model/en-us CACHE PATH
   "pocketsphinx en-us model folder (holds en-us/ and cmudict-en-us.dict)")
 
 add_library(plan_speech STATIC
+  src/speech_anti_words.cpp
   src/speech_audio.cpp
   src/speech_enroll.cpp
   src/speech_enroll_files.cpp

@@ -144,7 +144,9 @@ nlohmann::json UtteranceJson(const Utterance& u) {
     if (u.word_frames_margin) j["scores"]["word_frames_margin"] = *u.word_frames_margin;
     if (u.deciding_score) j["scores"]["deciding_score"] = *u.deciding_score;
     j["scores"]["noise_floor"] = u.noise_floor;
+    if (u.anti_words_used) j["scores"]["anti_words_used"] = *u.anti_words_used;
   }
+  if (u.anti_words_used) j["competitor_guess"] = u.competitor_guess;
   if (u.audio_seconds > 0.0) {
     j["audio_seconds"] = u.audio_seconds;
     j["real_time_factor"] = u.decode_seconds / u.audio_seconds;

@@ -101,6 +101,8 @@ stereo::Expected<void> RecogniserOptions::Check() const {
     return stereo::Unexpected("speech: rejection_margin must be >= 0");
   if (!(decision_word_weight >= 0.0))
     return stereo::Unexpected("speech: decision_word_weight must be >= 0");
+  if (!(anti_word_penalty >= 0.0))
+    return stereo::Unexpected("speech: anti_word_penalty must be >= 0");
   if (!(word_insertion_penalty > 0.0 && word_insertion_penalty <= 1.0)) {
     return stereo::Unexpected("speech: word_insertion_penalty must be in (0, 1]");
   }
@@ -124,6 +126,8 @@ struct Recogniser::Decoders {
   ps_decoder_t* phones = nullptr;
   std::vector<mfcc_t> initial_mean_grammar, initial_mean_phones;
   bool has_grammar = false;
+  bool has_competitor = false;       // the grammar decoder holds a "competitors" search
+  std::set<std::string> anti_words;  // the competitor search's anti-words
   bool started = false;
   std::size_t samples_fed = 0;
   NoiseFloorGenerator floor;  // batch_cmn = false: the floor added as fed
@@ -179,10 +183,11 @@ std::string LookUp(ps_decoder_t* ps, const std::string& word) {
   return s;
 }
 
-// JSGF compiled as ps_set_jsgf_string does (the public rule, the decoder's -lw), with each
-// word's non-rhotic pronunciation added to the dictionary as WORD(k) and to the graph as an
+// JSGF compiled as ps_set_jsgf_string does (the public rule, the decoder's -lw), with (VARIANTS)
+// each word's non-rhotic pronunciation added to the dictionary as WORD(k) and to the graph as an
 // alternative of WORD. Null when the grammar does not compile.
-fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& jsgf) {
+fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& jsgf,
+                                          bool variants) {
   jsgf_t* grammar = jsgf_parse_string(jsgf.c_str(), nullptr);
   if (!grammar) return nullptr;
   jsgf_rule_t* rule = jsgf_get_public_rule(grammar);
@@ -191,7 +196,7 @@ fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& j
                             static_cast<float>(cmd_ln_float32_r(ps_get_config(ps), "-lw")))
            : nullptr;
   jsgf_grammar_free(grammar);
-  if (!fsg) return nullptr;
+  if (!fsg || !variants) return fsg;
   const int n = fsg_model_n_word(fsg);
   for (int w = 0; w < n; ++w) {
     const std::string word = fsg_model_word_str(fsg, w);
@@ -209,6 +214,74 @@ fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& j
     }
   }
   return fsg;
+}
+
+// COMMANDS (a compiled command grammar, not yet given to a search) with ANTI_WORDS allowed
+// anywhere: from every state that has a word to say next (and the final state) a null
+// transition leads to a hub, left by any anti-word at LOGP to a second hub, from which null
+// transitions lead to every state. So an anti-word may replace a command's word or be inserted
+// between two, and the command resume anywhere (one shared hub: a hub per state made the search
+// prune the command path itself). A new graph: an FSG's states are fixed when it is made.
+fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>& anti_words,
+                           int32 logp) {
+  const int n = fsg_model_n_state(commands);
+  const int in = n, out = n + 1;  // the hubs
+  fsg_model_t* fsg = fsg_model_init("competitors", commands->lmath, fsg_model_lw(commands), n + 2);
+  fsg->start_state = fsg_model_start_state(commands);
+  fsg->final_state = fsg_model_final_state(commands);
+  std::vector<std::pair<std::string, std::string>> alternatives;  // (word, variant)
+  std::vector<char> says(static_cast<std::size_t>(n), 0);         // has a word arc
+  for (int i = 0; i < n; ++i) {
+    for (fsg_arciter_t* it = fsg_model_arcs(commands, i); it; it = fsg_arciter_next(it)) {
+      const fsg_link_t* link = fsg_arciter_get(it);
+      const int wid = fsg_link_wid(link);
+      if (wid < 0) {
+        fsg_model_null_trans_add(fsg, i, fsg_link_to_state(link), fsg_link_logs2prob(link));
+        continue;
+      }
+      const std::string word = fsg_model_word_str(commands, wid);
+      if (fsg_model_is_alt(commands, wid)) {
+        alternatives.emplace_back(BaseWord(word), word);
+        continue;
+      }
+      fsg_model_trans_add(fsg, i, fsg_link_to_state(link), fsg_link_logs2prob(link),
+                          fsg_model_word_add(fsg, word.c_str()));
+      says[static_cast<std::size_t>(i)] = 1;
+    }
+  }
+  for (const std::string& w : anti_words)
+    fsg_model_trans_add(fsg, in, out, logp, fsg_model_word_add(fsg, w.c_str()));
+  for (int i = 0; i < n; ++i) {
+    if (says[static_cast<std::size_t>(i)] || i == fsg_model_final_state(commands))
+      fsg_model_null_trans_add(fsg, i, in, 0);
+    fsg_model_null_trans_add(fsg, out, i, 0);
+  }
+  std::sort(alternatives.begin(), alternatives.end());
+  alternatives.erase(std::unique(alternatives.begin(), alternatives.end()), alternatives.end());
+  for (const auto& [word, variant] : alternatives)
+    fsg_model_add_alt(fsg, word.c_str(), variant.c_str());
+  glist_free(fsg_model_null_trans_closure(fsg, nullptr));
+  return fsg;
+}
+
+// The first COUNT words of FrequentEnglishWords() that the dictionary pronounces with at least
+// MIN_PHONES phones, other than GRAMMAR's words and words pronounced like one of them.
+std::vector<std::string> AntiWords(ps_decoder_t* ps, fsg_model_t* grammar, std::size_t count,
+                                   std::size_t min_phones) {
+  std::set<std::string> spoken;
+  for (int w = 0; w < fsg_model_n_word(grammar); ++w)
+    spoken.insert(LookUp(ps, fsg_model_word_str(grammar, w)));
+  std::vector<std::string> out;
+  for (const std::string& word : FrequentEnglishWords()) {
+    if (out.size() >= count) break;
+    if (fsg_model_word_id(grammar, word.c_str()) >= 0) continue;
+    const std::string phones = LookUp(ps, word);
+    std::stringstream in(phones);
+    std::size_t n = 0;
+    for (std::string x; in >> x;) ++n;
+    if (n >= min_phones && !spoken.count(phones)) out.push_back(word);
+  }
+  return out;
 }
 
 }  // namespace
@@ -295,8 +368,25 @@ stereo::Expected<void> Recogniser::SetGrammar(const CommandGrammar& grammar) {
     return stereo::Unexpected("the pronouncing dictionary has no " + missing +
                               " (build the grammar with Recogniser::Dictionary())");
   }
+  decoders_->has_competitor = false;
+  if (options_.anti_words > 0 && decoders_->phones) {
+    fsg_model_t* fsg = CompileWithNonRhoticVariants(decoders_->grammar, grammar.jsgf,
+                                                    options_.non_rhotic_variants);
+    if (!fsg) return stereo::Unexpected("pocketsphinx could not load the command grammar");
+    const std::vector<std::string> anti =
+        AntiWords(decoders_->grammar, fsg, options_.anti_words, options_.anti_word_min_phones);
+    fsg_model_t* competitors = WithAntiWords(
+        fsg, anti,
+        logmath_ln_to_log(ps_get_logmath(decoders_->grammar), -options_.anti_word_penalty));
+    fsg_model_free(fsg);
+    const bool set = ps_set_fsg(decoders_->grammar, "competitors", competitors) >= 0;
+    fsg_model_free(competitors);
+    if (!set) return stereo::Unexpected("pocketsphinx could not load the competitor grammar");
+    decoders_->anti_words = std::set<std::string>(anti.begin(), anti.end());
+    decoders_->has_competitor = true;
+  }
   if (options_.non_rhotic_variants) {
-    fsg_model_t* fsg = CompileWithNonRhoticVariants(decoders_->grammar, grammar.jsgf);
+    fsg_model_t* fsg = CompileWithNonRhoticVariants(decoders_->grammar, grammar.jsgf, true);
     const bool set = fsg && ps_set_fsg(decoders_->grammar, "commands", fsg) >= 0;
     if (fsg) fsg_model_free(fsg);  // the search holds its own reference
     if (!set) return stereo::Unexpected("pocketsphinx could not load the command grammar");
@@ -378,10 +468,14 @@ Utterance Recogniser::Finish() {
       options_.deciding_floor < floors.size() ? options_.deciding_floor : 0;
   std::optional<Utterance> best;
   std::optional<double> deciding_score;
+  struct {
+    std::string guess;
+    std::optional<std::size_t> used;
+  } competitor;
   for (std::size_t i = 0; i < floors.size(); ++i) {
     if (i > 0) StartDecoders();
+    const std::vector<std::int16_t>* audio = &d.audio;
     if (options_.batch_cmn && !d.audio.empty()) {
-      const std::vector<std::int16_t>* audio = &d.audio;
       if (floors[i].db_below_loudest > 0.0) {
         NoiseFloorGenerator floor;
         d.noisy.clear();
@@ -402,6 +496,11 @@ Utterance Recogniser::Finish() {
     u.noise_floor = i;
     if (i == deciding && u.margin && u.word_frames_margin) {
       deciding_score = *u.margin + options_.decision_word_weight * *u.word_frames_margin;
+      // Only where the score lets it through: the competitor can only add a rejection.
+      if (d.has_competitor && options_.batch_cmn && *deciding_score >= -options_.rejection_margin) {
+        RunCompetitor(*audio, u);
+        competitor = {u.competitor_guess, u.anti_words_used};
+      }
     }
     const double lowest = -std::numeric_limits<double>::infinity();
     if (!best || u.rejection_score.value_or(lowest) > best->rejection_score.value_or(lowest)) {
@@ -409,12 +508,35 @@ Utterance Recogniser::Finish() {
     }
   }
   best->deciding_score = deciding_score;
+  best->competitor_guess = competitor.guess;
+  best->anti_words_used = competitor.used;
   Decide(*best, deciding_score);
   d.audio.clear();
   d.blocks.clear();
   d.busy += std::chrono::steady_clock::now() - t0;
   best->decode_seconds = std::chrono::duration<double>(d.busy).count();
   return std::move(*best);
+}
+
+void Recogniser::RunCompetitor(const std::vector<std::int16_t>& audio, Utterance& u) {
+  Decoders& d = *decoders_;
+  ps_set_search(d.grammar, "competitors");
+  ps_start_stream(d.grammar);
+  if (options_.reset_cepstral_mean) SetCepstralMean(d.grammar, d.initial_mean_grammar);
+  ps_start_utt(d.grammar);
+  ps_process_raw(d.grammar, audio.data(), audio.size(), FALSE, TRUE);
+  ps_end_utt(d.grammar);
+  std::size_t used = 0;
+  if (ps_get_hyp(d.grammar, nullptr)) {
+    for (ps_seg_t* seg = ps_seg_iter(d.grammar); seg; seg = ps_seg_next(seg)) {
+      const std::string word = ps_seg_word(seg);
+      if (IsFiller(word)) continue;
+      u.competitor_guess += (u.competitor_guess.empty() ? "" : " ") + BaseWord(word);
+      if (d.anti_words.count(BaseWord(word))) ++used;
+    }
+  }
+  u.anti_words_used = used;
+  ps_set_search(d.grammar, "commands");
 }
 
 Utterance Recogniser::ReadHypothesis() const {
@@ -508,7 +630,10 @@ void Recogniser::Decide(Utterance& u, std::optional<double> score) const {
     } else {
       const double z = (*score + options_.rejection_margin) / options_.confidence_scale;
       u.confidence = 1.0 / (1.0 + std::exp(-z));
-      if (*score < -options_.rejection_margin) {
+      if (u.anti_words_used.value_or(0) > 0) {
+        u.reason = "out of grammar: words outside the grammar fit better (competitor search '" +
+                   u.competitor_guess + "'); best guess '" + u.best_guess + "'";
+      } else if (*score < -options_.rejection_margin) {
         u.reason = "out of grammar: rejection score " + std::to_string(*score).substr(0, 5) +
                    " below -" + std::to_string(options_.rejection_margin).substr(0, 4) +
                    " (the grammar fits much worse than free phones); best guess '" + u.best_guess +

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> nouns;
   bool microphone = false, print_grammar = false, no_rejection = false;
   double rejection_margin = plan::RecogniserOptions{}.rejection_margin;
+  std::size_t anti_words = plan::RecogniserOptions{}.anti_words;
   auto* input = app.add_option_group("input", "what to listen to");
   input->add_option("--wav", wav, "a WAV recording, mono, any rate");
   input->add_option("--text", text, "typed text, through the same grammar");
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
                  "reject a rejection score below -M (nats per frame against the phone loop; "
                  "docs/speech.md)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--anti-words", anti_words,
+                 "competing words of the rejection's competitor search (0: none; docs/speech.md)");
   app.add_flag("--no-rejection", no_rejection, "no phone loop: every answer of the grammar stands");
   app.add_option("--mllr", mllr, "a speaker's MLLR matrix (hmi-enroll)");
   app.add_option("--user", user,
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
   }
   plan::RecogniserOptions options;
   options.rejection_margin = rejection_margin;
+  options.anti_words = anti_words;
   options.phone_loop = !no_rejection;
   options.reset_cepstral_mean = !microphone;
   // An enrollment folder: its MAP-adapted model when hmi-enroll --map made one (measured better

@@ -59,6 +59,11 @@ struct Utterance {
   // (empty: that decode found no grammar path).
   std::size_t noise_floor = 0;
   std::optional<double> deciding_score;
+  // The competitor search (RecogniserOptions::anti_words) on the deciding floor's audio, run
+  // where the deciding score does not reject: its answer, anti-words included, and how many of
+  // its words are anti-words (empty: not run).
+  std::string competitor_guess;
+  std::optional<std::size_t> anti_words_used;
 };
 
 // The DATASET.md "hmi-listen" object: text, words[{word,start,end}], confidence, understood,

@@ -75,7 +75,17 @@ struct RecogniserOptions {
   double worst_word_weight = 1.0;  // the word margins' share of it
   std::size_t worst_words = 0;     // how many of the lowest word margins are averaged; 0: all
   double confidence_scale = 1.0;   // width of the confidence's logistic, same units
-  bool phone_loop = true;          // false: no rejection (confidence 1 for any answer)
+  // Competing vocabulary (fourth round, docs/speech.md): where the deciding score does not
+  // reject, the deciding floor's audio is decoded once more by a competitor search, the command
+  // grammar with the first anti_words words of FrequentEnglishWords() (not the grammar's own
+  // words, nor a word pronounced like one of them, nor one of fewer than anti_word_min_phones
+  // phones) allowed anywhere: in place of a command's word or between two, each at a cost of
+  // anti_word_penalty (natural log, on top of -wip). The utterance is rejected when the
+  // competitor's best path holds an anti-word. 0 anti_words: no competitor search.
+  std::size_t anti_words = 300;
+  std::size_t anti_word_min_phones = 3;
+  double anti_word_penalty = 70.0;
+  bool phone_loop = true;  // false: no rejection (confidence 1 for any answer)
   // Decoder settings, chosen by a small sweep on the synthetic command corpus (docs/speech.md):
   // pocketsphinx's -wip (default 0.65; lower inserts fewer short words such as "can", "to me")
   // and -topn (Gaussians scored per codebook, default 4).
@@ -126,6 +136,11 @@ struct RecogniserOptions {
 
 inline constexpr int kSpeechSampleRate = 16000;  // Hz: the acoustic model's rate
 
+// The 2000 most frequent words of the en-us general language model that the dictionary
+// pronounces, most frequent first (libplan/src/speech_anti_words.cpp says how they were made):
+// the competitor search's vocabulary.
+const std::vector<std::string>& FrequentEnglishWords();
+
 class Recogniser {
  public:
   // Loads the model and the dictionary (about a second). Error: a model file is missing.
@@ -160,6 +175,9 @@ class Recogniser {
   struct Decoders;
   void StartDecoders();              // a new stream and utterance in both decoders
   Utterance ReadHypothesis() const;  // the ended utterance's words and scores
+  // The competitor search on AUDIO (the deciding floor's): U's competitor_guess and
+  // anti_words_used.
+  void RunCompetitor(const std::vector<std::int16_t>& audio, Utterance& u);
   // Confidence, understood or the reason not, from SCORE (Utterance::deciding_score).
   void Decide(Utterance& u, std::optional<double> score) const;
   Recogniser(RecogniserOptions options, std::unique_ptr<Decoders> decoders);
