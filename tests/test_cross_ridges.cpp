@@ -108,7 +108,9 @@ struct CrossedStripes {
   std::vector<stereo::StripePolyline> polylines;
 };
 
-CrossedStripes Stripes(double bump) {
+// With `stray`, the highest point of stripe s lies 2 rows off the ridge, above it for even s and
+// below for odd s (6 mm against the centre row's `bump`), and rows are `pitch` apart in world X.
+CrossedStripes Stripes(double bump, double pitch = 0.002, bool stray = false) {
   CrossedStripes out;
   for (int s = 0; s < 10; ++s) {
     const int column = 100 + 10 * s;
@@ -120,8 +122,9 @@ CrossedStripes Stripes(double bump) {
     for (int row = 50; row <= 150; ++row) {
       segment.x.push_back(static_cast<float>(column));
       segment.peak.push_back(100.0f);
-      const double z = row >= 99 && row <= 101 ? (row == 100 ? bump : 0.8 * bump) : 0.0;
-      line.points.emplace_back(0.5 + 0.002 * (row - 100), 0.002 * (column - 150), z);
+      double z = row >= 99 && row <= 101 ? (row == 100 ? bump : 0.8 * bump) : 0.0;
+      if (stray && row == (s % 2 == 0 ? 98 : 102)) z = 0.006;
+      line.points.emplace_back(0.5 + pitch * (row - 100), 0.002 * (column - 150), z);
     }
     out.left.push_back(segment);
     out.polylines.push_back(line);
@@ -173,6 +176,20 @@ TEST(CrossRidges, StripePointsRaisedOnARidgeAreAThinObject) {
   }
 }
 
+TEST(CrossRidges, ACrossingsPointIsTheOneOnTheRidgesCentreRow) {
+  // Far from the cameras a row spans 3.5 mm, and each crossing's highest point strays 2 rows to
+  // either side of the ridge: 7 mm off the straw's axis, zigzag, beyond the 5 mm line test. The
+  // points on the ridge's centre row lie on the axis: one straw along world Y at X = 0.5.
+  const CrossedStripes stripes = Stripes(0.004, 0.0035, true);
+  stereo::Segmentation out = Segment(stripes);
+  ASSERT_TRUE(out.blobs.empty());
+  stereo::AddCrossRidgeObjects(std::vector{RidgeAlongRow100(95, 195)}, stripes.left,
+                               stripes.polylines, {}, {}, out);
+  ASSERT_EQ(out.cross_ridge_objects, 1);
+  EXPECT_NEAR(out.blobs[0].centroid.x(), 0.5, 1e-9);
+  EXPECT_NEAR(out.blobs[0].size.x(), 0.18, 1e-9);
+}
+
 TEST(CrossRidges, FlatFewOrBesideABlobIsNoThinObject) {
   const std::vector<stereo::StripeSegment> ridges = {RidgeAlongRow100(95, 195)};
   // The table is flat under the ridge (a line drawn on it): nothing.
@@ -190,7 +207,7 @@ TEST(CrossRidges, FlatFewOrBesideABlobIsNoThinObject) {
                                  stripes.polylines, {}, {}, out);
     EXPECT_TRUE(out.blobs.empty());
   }
-  // A blob whose footprint comes within 2 cm of it (a straw the other passes found, or an
+  // A blob whose footprint comes within 2.5 cm of it (a straw the other passes found, or an
   // object's foot): nothing added.
   {
     stereo::Segmentation out = Segment(stripes);

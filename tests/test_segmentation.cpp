@@ -312,17 +312,27 @@ TEST(Segmentation, ARidgeLyingOnTheTableIsAThinObject) {
   stereo::Segmentation none = *first;
   stereo::AddRidgeObjects(std::vector{Ridge(0.50, 0.0, 0.03, 0.004)}, {}, none);
   EXPECT_EQ(none.blobs.size(), 1u);
-  // Two pieces 6 cm apart end to end, and a short one between them, within 3 cm of each: one
-  // straw from -12 to 8 cm. (Joined longest first, the short piece had joined the first piece
+  // Two pieces 5 cm apart end to end are one straw (ridge_join_gap_m, 7 cm; with 3 cm they were
+  // two objects); 9 cm apart, two.
+  stereo::Segmentation gap5 = *first, gap9 = *first;
+  stereo::AddRidgeObjects(
+      std::vector{Ridge(0.50, -0.10, -0.03, 0.004), Ridge(0.50, 0.02, 0.10, 0.004)}, {}, gap5);
+  ASSERT_EQ(gap5.blobs.size(), 2u);
+  EXPECT_NEAR(gap5.blobs[1].size.x(), 0.20, 1e-6);
+  stereo::AddRidgeObjects(
+      std::vector{Ridge(0.50, -0.12, -0.05, 0.004), Ridge(0.50, 0.04, 0.12, 0.004)}, {}, gap9);
+  EXPECT_EQ(gap9.blobs.size(), 3u);
+  // Two pieces 14 cm apart end to end, and a short one between them, within 7 cm of each: one
+  // straw from -20 to 12 cm. (Joined longest first, the short piece had joined the first piece
   // only, and the straw was two objects.)
   stereo::Segmentation bridged = *first;
   stereo::AddRidgeObjects(
-      std::vector{Ridge(0.50, -0.12, -0.04, 0.004), Ridge(0.50, 0.02, 0.08, 0.004),
-                  Ridge(0.50, -0.015, 0.015, 0.004)},
+      std::vector{Ridge(0.50, -0.20, -0.10, 0.004), Ridge(0.50, 0.04, 0.12, 0.004),
+                  Ridge(0.50, -0.04, -0.01, 0.004)},
       {}, bridged);
   ASSERT_EQ(bridged.blobs.size(), 2u);
-  EXPECT_NEAR(bridged.blobs[1].size.x(), 0.20, 1e-6);
-  EXPECT_NEAR(bridged.blobs[1].centroid.y(), -0.02, 1e-6);
+  EXPECT_NEAR(bridged.blobs[1].size.x(), 0.32, 1e-6);
+  EXPECT_NEAR(bridged.blobs[1].centroid.y(), -0.04, 1e-6);
 }
 
 TEST(Segmentation, EveryBandCountVersionCountsWhatTheFormulaDoes) {
