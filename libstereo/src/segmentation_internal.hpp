@@ -34,7 +34,8 @@ Blob MakeBlob(const std::vector<Eigen::Vector3d>& points, std::span<const int> m
 
 // How many of the n points (x[k], y[k]) lie within `band` of the line through `point` with unit
 // `normal`: |normal . (p - point)| <= band. The AVX2 version (segmentation_avx2.cpp, where the
-// CPU has it) gives the portable one's count exactly; CountInBand is whichever the CPU runs.
+// CPU has it) gives the portable one's count exactly; SelectCountInBand returns the one this
+// CPU runs.
 int CountInBandPortable(const double* x, const double* y, int n, const Eigen::Vector2d& point,
                         const Eigen::Vector2d& normal, double band);
 int CountInBandAvx2(const double* x, const double* y, int n, const Eigen::Vector2d& point,

@@ -465,14 +465,14 @@ void AddCrossRidgeObjects(std::span<const StripeSegment> cross_ridges,
   // one on the row nearest the ridge's centre there, which lies on the object's axis as the left
   // camera sees it (the highest of them strays up to 2.5 rows to either side: 5 to 7 mm off the
   // axis far from the cameras, which broke the line test).
-  std::vector<Eigen::Vector3d> tops;
-  std::vector<std::vector<int>> on_ridge;  // for each top, its crossing's points
+  std::vector<Eigen::Vector3d> axis_points;
+  std::vector<std::vector<int>> on_ridge;  // for each axis point, its crossing's points
   std::vector<std::vector<int>> pieces;
   for (const StripeSegment& ridge : cross_ridges) {
     if (ridge.length() == 0) continue;
     const auto [lowest, highest] = std::minmax_element(ridge.x.begin(), ridge.x.end());
     const double y_lo = *lowest - cross.max_rows, y_hi = *highest + cross.max_rows;
-    std::vector<Eigen::Vector3d> ridge_tops;
+    std::vector<Eigen::Vector3d> ridge_axis;
     std::vector<std::vector<int>> ridge_points;
     std::vector<double> heights;
     bool clear = true;
@@ -500,23 +500,23 @@ void AddCrossRidgeObjects(std::span<const StripeSegment> cross_ridges,
       if (points.empty()) continue;
       const Eigen::Vector3d& p = line.points[axis];
       clear = !clearance.Near(p);
-      ridge_tops.push_back(p);
+      ridge_axis.push_back(p);
       ridge_points.push_back(std::move(points));
       heights.push_back(p.z() - options.table_z);
     }
-    if (!clear || static_cast<int>(ridge_tops.size()) < cross.min_crossings) continue;
+    if (!clear || static_cast<int>(ridge_axis.size()) < cross.min_crossings) continue;
     std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
     const double median = heights[heights.size() / 2];
     if (!(median >= cross.min_height_m && median <= options.ridge_max_height_m)) continue;
     std::vector<int> piece;
-    for (std::size_t c = 0; c < ridge_tops.size(); ++c) {
-      piece.push_back(static_cast<int>(tops.size()));
-      tops.push_back(ridge_tops[c]);
+    for (std::size_t c = 0; c < ridge_axis.size(); ++c) {
+      piece.push_back(static_cast<int>(axis_points.size()));
+      axis_points.push_back(ridge_axis[c]);
       on_ridge.push_back(std::move(ridge_points[c]));
     }
     pieces.push_back(std::move(piece));
   }
-  for (LineObject& object : JoinLinePieces(tops, std::move(pieces), options)) {
+  for (LineObject& object : JoinLinePieces(axis_points, std::move(pieces), options)) {
     if (object.blob.size.x() < options.ridge_min_length_m) continue;
     Blob blob = std::move(object.blob);
     blob.id = static_cast<int>(out.blobs.size());

@@ -114,8 +114,8 @@ struct SegmentationOptions {
   // Pieces of one ridge (or cross ridge) that lie on one line (thin_line_band_m) with at most
   // this gap between them end to end are one object. A faint straw's ridge breaks where the
   // table's texture or a stripe's edge masks it, and the rows a piece keeps are only those both
-  // images cover, so gaps of 4 to 6 cm are common (tuning sets: 3 cm split 3 straws that 7 cm
-  // joins; 10 cm joins nothing more).
+  // images cover, so gaps of 4 to 6 cm are common (tuning set 6000..: 3 cm left 2 straws split
+  // that 7 cm joins, 5 cm one of them; 10 cm joins nothing more).
   double ridge_join_gap_m = 0.07;
 
   Expected<void> Validate() const;
@@ -129,8 +129,10 @@ struct SegmentationOptions {
 // it in the left image, in no blob) come from at least min_crossings polylines, the median of
 // the crossings' points lies between min_height_m and the segmentation's ridge_max_height_m,
 // those points lie along one line (thin_line_band_m) over at least
-// ridge_min_length_m, and none comes within thin_clearance_m of a blob. Chosen on 200 scenes with
-// renderer seeds 5000..5199.
+// ridge_min_length_m, and none comes within thin_clearance_m of a blob. A crossing's point is the
+// one on the row nearest the ridge's centre there. Chosen on 200 scenes with renderer seeds
+// 5000..5199; the crossing's point, the join gap and the clearance on 600 (5000.., 6000..,
+// 6200..).
 struct CrossRidgeOptions {
   double min_contrast_dn = 4.0;  // mean over the ridge, against the pixels 3 rows away each side
   double max_rows = 2.5;
