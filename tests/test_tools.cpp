@@ -332,14 +332,36 @@ TEST_F(StripeEvalTest, ScoresTheSceneAndListsTheBrokenOne) {
     for (const char* key : {"matcher", "weights", "precision", "recall", "f1", "rms_3d_m"}) {
       EXPECT_TRUE(r.contains(key)) << key;
     }
-    EXPECT_TRUE(r.contains("blobs"));
+    ASSERT_TRUE(r.contains("blobs"));
     EXPECT_GT(r["recall"].get<double>(), 0.5);
+    // Blobs by truth class add up to the totals.
+    int objects = 0, whole = 0, missed = 0, split = 0, merged = 0;
+    for (const auto& [name, c] : r["blobs"]["by_class"].items()) {
+      objects += c["objects"].get<int>(), whole += c["whole"].get<int>();
+      missed += c["missed"].get<int>(), split += c["split"].get<int>();
+      merged += c["merged"].get<int>();
+    }
+    EXPECT_GT(r["blobs"]["by_class"].size(), 1u);
+    EXPECT_EQ(objects, r["blobs"]["objects"].get<int>());
+    EXPECT_EQ(whole, r["blobs"]["whole"].get<int>());
+    EXPECT_EQ(missed, r["blobs"]["missed"].get<int>());
+    EXPECT_EQ(split, r["blobs"]["split"].get<int>());
+    EXPECT_EQ(merged, r["blobs"]["merged"].get<int>());
   }
+  EXPECT_TRUE(Contains(run.out, "by class (whole / objects):")) << run.out;
   EXPECT_EQ(Lines(*stereo::ReadTextFile(csv)), 4);  // header and three configurations
   ASSERT_EQ(j["per_scene"].size(), 4u);             // each scene's own scores and stage times
+  int not_whole = 0;
   for (const auto& scene : j["per_scene"]) {
     ASSERT_EQ(scene["results"].size(), 3u);
     EXPECT_TRUE(scene["results"][2].contains("timing_ms"));
+    not_whole += scene["results"][2]["blobs"]["scenes_whole"].get<int>() == 0 ? 1 : 0;
+  }
+  // The summary names the scenes whose blobs were not all whole.
+  EXPECT_EQ(not_whole, j["results"][2]["blobs"]["scenes"].get<int>() -
+                           j["results"][2]["blobs"]["scenes_whole"].get<int>());
+  if (not_whole > 0) {
+    EXPECT_TRUE(Contains(run.out, "scenes not whole (")) << run.out;
   }
 }
 
@@ -381,6 +403,7 @@ TEST_F(StripeEvalTest, ShardsMergeIntoTheUnshardedResult) {
           << key;
     }
     EXPECT_EQ(a["results"][k]["blobs"]["whole"], b["results"][k]["blobs"]["whole"]);
+    EXPECT_EQ(a["results"][k]["blobs"]["by_class"], b["results"][k]["blobs"]["by_class"]);
   }
 }
 

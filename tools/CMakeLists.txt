@@ -34,6 +34,7 @@ hmi_add_tool(laser-spot stereo::stereo opencv_imgproc nlohmann_json::nlohmann_js
 hmi_add_tool(stripe-match stereo::stereo point_cloud_io opencv_imgproc opencv_imgcodecs
   nlohmann_json::nlohmann_json)
 hmi_add_tool(stripe-eval stereo::stereo nlohmann_json::nlohmann_json Threads::Threads)
+target_sources(stripe-eval PRIVATE stripe-eval/report.cpp)
 hmi_add_tool(stereo-calib stereo::calib opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 target_sources(stereo-calib PRIVATE stereo-calib/residual_plot.cpp stereo-calib/dlt_command.cpp)
 # The planner (tools/plan/main.cpp): target plan-tool, because the library target is `plan`;

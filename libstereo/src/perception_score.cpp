@@ -60,6 +60,11 @@ BlobScore& BlobScore::operator+=(const BlobScore& other) {
   Append(centroid_error_m, other.centroid_error_m);
   Append(height_error_m, other.height_error_m);
   Append(yaw_error_deg, other.yaw_error_deg);
+  for (const auto& [name, c] : other.by_class) {
+    ClassBlobScore& to = by_class[name];
+    to.objects += c.objects, to.whole += c.whole, to.missed += c.missed, to.split += c.split;
+    to.merged += c.merged;
+  }
   return *this;
 }
 
@@ -113,12 +118,14 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
   }
   for (std::size_t o = 0; o < n; ++o) {
     const TruthObject& object = truth.objects[o];
+    ClassBlobScore& of_class = score.by_class[object.class_name];
+    ++of_class.objects;
     if (on[o].empty()) {
-      ++score.missed;
+      ++score.missed, ++of_class.missed;
       continue;
     }
     if (on[o].size() > 1) {
-      ++score.split;
+      ++score.split, ++of_class.split;
       continue;
     }
     const Blob& blob = blobs[on[o].front()];
@@ -129,10 +136,10 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
       }
     }
     if (merged) {
-      ++score.merged;
+      ++score.merged, ++of_class.merged;
       continue;
     }
-    ++score.whole;
+    ++score.whole, ++of_class.whole;
     score.centroid_error_m.push_back((blob.centroid.head<2>() - object.center.head<2>()).norm());
     score.height_error_m.push_back(std::abs(blob.height - object.size.z()));
     if (object.class_name == "box" || object.class_name == "book") {

@@ -31,9 +31,13 @@
 #include "stereo/perception_score.hpp"
 #include "stereo/scene.hpp"
 #include "stereo/truth.hpp"
+#include "stripe-eval/report.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using stripe_eval::BlobsFromJson;
+using stripe_eval::BlobsJson;
+using stripe_eval::PrintSummary;
 using tools::PerceptionFlags;
 
 namespace {
@@ -125,20 +129,6 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
 
 double Round(double v, double unit) { return std::round(v / unit) * unit; }
 
-json BlobsJson(const stereo::BlobScore& b) {
-  return {{"objects", b.objects},
-          {"whole", b.whole},
-          {"missed", b.missed},
-          {"split", b.split},
-          {"merged", b.merged},
-          {"spurious", b.spurious},
-          {"scenes", b.scenes},
-          {"scenes_whole", b.scenes_whole},
-          {"centroid_error_m_median", stereo::Median(b.centroid_error_m)},
-          {"height_error_m_median", stereo::Median(b.height_error_m)},
-          {"yaw_error_deg_median", stereo::Median(b.yaw_error_deg)}};
-}
-
 // One result line of the JSON; "sums" carries what `merge` needs to add shards exactly.
 json ResultJson(const Config& c, const Totals& t, bool with_blobs) {
   const double rms = t.points_3d > 0 ? std::sqrt(t.squared_error_3d_m2 / double(t.points_3d)) : 0.0;
@@ -211,63 +201,6 @@ int WriteOutputs(const json& out, const fs::path& json_out, const fs::path& csv_
   return tools::kExitOk;
 }
 
-void PrintSummary(const json& out) {
-  std::printf("%d scenes evaluated, %zu broken", out["scenes"].get<int>(), out["broken"].size());
-  if (out.contains("extraction_ms_median")) {
-    std::printf("; extraction %.2f ms a scene (median)", out["extraction_ms_median"].get<double>());
-  }
-  std::printf("\n");
-  for (const auto& b : out["broken"]) {
-    std::printf("  broken: %s: %s\n", b["scene"].get<std::string>().c_str(),
-                b["reason"].get<std::string>().c_str());
-  }
-  // Everything when short; otherwise the best F1 per matcher.
-  std::map<std::string, const json*> best;
-  for (const auto& r : out["results"]) {
-    const auto& m = r["matcher"].get_ref<const std::string&>();
-    if (!best.count(m) || r["f1"].get<double>() > (*best[m])["f1"].get<double>()) best[m] = &r;
-  }
-  const bool all = out["results"].size() <= 12;
-  auto line = [](const json& r) {
-    std::printf(
-        "%-10s weights %.2f,%.2f,%.2f  precision %.4f recall %.4f F1 %.4f  3D RMS %.2f mm"
-        " (%.2f mm at 0.9-1.1 m)"
-        "\n           points %.4f / %.4f; pairs by followed segment %.4f / %.4f",
-        r["matcher"].get<std::string>().c_str(), r["weights"][0].get<double>(),
-        r["weights"][1].get<double>(), r["weights"][2].get<double>(), r["precision"].get<double>(),
-        r["recall"].get<double>(), r["f1"].get<double>(), 1000 * r["rms_3d_m"].get<double>(),
-        1000 * r["rms_3d_1m_m"].get<double>(), r["points"]["precision"].get<double>(),
-        r["points"]["recall"].get<double>(), r["followed"]["precision"].get<double>(),
-        r["followed"]["recall"].get<double>());
-    if (r.contains("blobs")) {
-      const auto& b = r["blobs"];
-      std::printf(
-          "\n           blobs: %d/%d objects whole (%d missed, %d split, %d merged), %d spurious,"
-          " %d/%d scenes whole; median errors centroid %.1f mm, height %.1f mm, box yaw %.1f deg",
-          b["whole"].get<int>(), b["objects"].get<int>(), b["missed"].get<int>(),
-          b["split"].get<int>(), b["merged"].get<int>(), b["spurious"].get<int>(),
-          b["scenes_whole"].get<int>(), b["scenes"].get<int>(),
-          1000 * b["centroid_error_m_median"].get<double>(),
-          1000 * b["height_error_m_median"].get<double>(), b["yaw_error_deg_median"].get<double>());
-    }
-    if (r.contains("timing_ms_median")) {
-      const auto& t = r["timing_ms_median"];
-      std::printf(
-          "\n           time per scene (medians): matching %.3f ms, triangulation %.3f ms, "
-          "segmentation %.3f ms",
-          t["matching"].get<double>(), t["triangulation"].get<double>(),
-          t["segmentation"].get<double>());
-    }
-    std::printf("\n");
-  };
-  if (all) {
-    for (const auto& r : out["results"]) line(r);
-  } else {
-    std::printf("best F1 of %zu configurations per matcher:\n", out["results"].size());
-    for (const auto& [m, r] : best) line(*r);
-  }
-}
-
 std::vector<std::array<double, 3>> Simplex(double step) {
   const int k = static_cast<int>(std::lround(1.0 / step));
   std::vector<std::array<double, 3>> out;
@@ -305,15 +238,7 @@ std::pair<Config, Totals> FromJson(const json& r) {
   t.triangulation_ms = s.at("triangulation_ms").get<std::vector<double>>();
   t.segmentation_ms = s.at("segmentation_ms").get<std::vector<double>>();
   if (s.contains("blob_errors")) {
-    const json& b = r.at("blobs");
-    t.blobs.objects = b.at("objects").get<int>();
-    t.blobs.whole = b.at("whole").get<int>();
-    t.blobs.missed = b.at("missed").get<int>();
-    t.blobs.split = b.at("split").get<int>();
-    t.blobs.merged = b.at("merged").get<int>();
-    t.blobs.spurious = b.at("spurious").get<int>();
-    t.blobs.scenes = b.at("scenes").get<int>();
-    t.blobs.scenes_whole = b.at("scenes_whole").get<int>();
+    t.blobs = BlobsFromJson(r.at("blobs"));
     const json& e = s.at("blob_errors");
     t.blobs.centroid_error_m = e.at("centroid_m").get<std::vector<double>>();
     t.blobs.height_error_m = e.at("height_m").get<std::vector<double>>();
@@ -577,6 +502,7 @@ int main(int argc, char** argv) {
                         {"split", sc.blobs.split},
                         {"merged", sc.blobs.merged},
                         {"spurious", sc.blobs.spurious},
+                        {"scenes_whole", sc.blobs.scenes_whole},
                         {"centroid_error_m_median", stereo::Median(sc.blobs.centroid_error_m)},
                         {"yaw_error_deg_median", stereo::Median(sc.blobs.yaw_error_deg)}};
         }

@@ -16,7 +16,9 @@
 // quarter turn (a rectangle's axes are interchangeable). World frame, metres and degrees.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "stereo/match_score.hpp"
@@ -24,6 +26,15 @@
 #include "stereo/truth.hpp"
 
 namespace stereo {
+
+// An object class's share of a BlobScore (the truth's class names: box, book, cup, ...).
+struct ClassBlobScore {
+  int objects = 0;
+  int whole = 0;
+  int missed = 0;
+  int split = 0;
+  int merged = 0;
+};
 
 struct BlobScore {
   int objects = 0;
@@ -37,6 +48,7 @@ struct BlobScore {
   std::vector<double> centroid_error_m;
   std::vector<double> height_error_m;
   std::vector<double> yaw_error_deg;  // boxes and books
+  std::map<std::string, ClassBlobScore> by_class;
   BlobScore& operator+=(const BlobScore& other);
 };
 
