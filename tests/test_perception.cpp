@@ -122,11 +122,12 @@ TEST(Perception, EveryMatcherAndThePaperAsWrittenAreScored) {
 
 TEST(Perception, BlobsAreTheObjects) {
   // Over the 20 scenes (pipeline defaults): objects found whole, spurious blobs, height and
-  // box/book yaw errors of whole objects. Floors just under where it stands now (105 of 109
-  // objects, 17 of 20 scenes, 1 spurious; 98, 14 and 3 before objects in a row along the stripes
-  // were kept apart and the ambient images averaged for ridges), short of issue 3's goal of every
-  // object whole in 95 % of scenes: some straws (5 to 8 mm thick, within the table band) are
-  // crossed by too few stripes to tell from the table's noise, and a few small balls are missed.
+  // box/book yaw errors of whole objects. Floors just under where it stands now (106 of 109
+  // objects, 18 of 20 scenes, 1 spurious; 105, 17 and 1 before the fourth round of blobs; 98, 14
+  // and 3 before objects in a row along the stripes were kept apart and the ambient images
+  // averaged for ridges), short of issue 3's goal of every object whole in 95 % of scenes: some
+  // straws (5 to 8 mm thick, within the table band) are crossed by too few stripes to tell from
+  // the table's noise, and a few small balls are missed.
   const auto& b = Defaults().score.blobs;
   std::printf(
       "blobs: %d of %d objects whole (%d missed, %d split, %d merged), %d spurious, %d of %d "
@@ -135,7 +136,7 @@ TEST(Perception, BlobsAreTheObjects) {
       1000 * stereo::Median(b.centroid_error_m), 1000 * stereo::Median(b.height_error_m),
       stereo::Median(b.yaw_error_deg));
   EXPECT_GE(b.whole, b.objects * 95 / 100);
-  EXPECT_GE(b.scenes_whole, 15);
+  EXPECT_GE(b.scenes_whole, 16);
   EXPECT_LE(b.spurious, 3);
   EXPECT_LE(stereo::Median(b.height_error_m), 0.005);
   EXPECT_LE(stereo::Median(b.yaw_error_deg), 6.0);
