@@ -217,11 +217,12 @@ fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& j
 }
 
 // COMMANDS (a compiled command grammar, not yet given to a search) with ANTI_WORDS allowed
-// anywhere: from every state that has a word to say next (and the final state) a null
-// transition leads to a hub, left by any anti-word at LOGP to a second hub, from which null
-// transitions lead to every state. So an anti-word may replace a command's word or be inserted
-// between two, and the command resume anywhere (one shared hub: a hub per state made the search
-// prune the command path itself). A new graph: an FSG's states are fixed when it is made.
+// inside a command: from every state that has a word to say next a null transition leads to a
+// hub, left by any anti-word at LOGP to a second hub, from which null transitions lead to every
+// state but the start. So an anti-word may stand in for any word of a command or come between
+// two, but not before a whole command or after one (where it took the quiet around an 8 kHz
+// recording). One shared hub: a hub per state made the search prune the command path itself. A
+// new graph: an FSG's states are fixed when it is made.
 fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>& anti_words,
                            int32 logp) {
   const int n = fsg_model_n_state(commands);
@@ -252,9 +253,8 @@ fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>
   for (const std::string& w : anti_words)
     fsg_model_trans_add(fsg, in, out, logp, fsg_model_word_add(fsg, w.c_str()));
   for (int i = 0; i < n; ++i) {
-    if (says[static_cast<std::size_t>(i)] || i == fsg_model_final_state(commands))
-      fsg_model_null_trans_add(fsg, i, in, 0);
-    fsg_model_null_trans_add(fsg, out, i, 0);
+    if (says[static_cast<std::size_t>(i)]) fsg_model_null_trans_add(fsg, i, in, 0);
+    if (i != fsg_model_start_state(commands)) fsg_model_null_trans_add(fsg, out, i, 0);
   }
   std::sort(alternatives.begin(), alternatives.end());
   alternatives.erase(std::unique(alternatives.begin(), alternatives.end()), alternatives.end());
