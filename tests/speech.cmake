@@ -2,8 +2,9 @@
 # Real pocketsphinx everywhere: the recordings of pocketsphinx-testdata and speech synthesised at
 # test time with flite and espeak-ng (Debian packages of scripts/setup.sh).
 set(HMI_POCKETSPHINX_TESTDATA /usr/share/pocketsphinx/test/data)
-# The rejection test synthesises and decodes about 800 recordings (the tuning set and three
-# held-out sets): 286 to 300 s on two cores shared with the rest of ctest, so 900 s.
+# The rejection test synthesises and decodes about 1030 recordings (the tuning set and four
+# held-out sets), the competitor search's third decode on most of them, in two threads: 374 s
+# alone on two cores shared with another engineer's builds (one thread: about 530 s), so 900 s.
 hmi_add_test(test_speech_corpus SOURCES test_speech_corpus.cpp LIBS plan::speech plan::plan
   TIMEOUT 900)
 hmi_add_test(test_speech_grammar SOURCES test_speech_grammar.cpp LIBS plan::speech plan::plan)

@@ -3,16 +3,17 @@
 // from a microphone. Prints sentence accuracy, word error rate, deictic accuracy, rejections and
 // real-time factor per voice and condition; checks issue 8's goal of >= 95 % of sentences on
 // clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal, >= 80 % of
-// out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, is not met and is a
-// floor at what is measured, so that a regression shows (the goal stays open in the issue): on
-// the first held-out set 86.7 % / 9.5 % (met), on the second and third, written before the
-// current rule was measured on them, 70.8 % / 3.3 % and 39.2 % / 4.2 % (near misses, commands
-// with a word the grammar lacks, are mostly let through).
+// out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, is checked as floors at
+// what is measured and as the goal where it is met: with the fourth round's competitor search
+// (anti-words) it holds on the second, third and fourth held-out sets (95.0 % / 5.8 %, 88.3 % /
+// 8.3 %, 93.3 % / 5.0 %), the fourth written before the competitor was tried, and not on the
+// first (97.1 % of its out-of-grammar recordings flagged, but 13.3 % of its in-grammar ones).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <tuple>
 
 #include "plan/knowledge.hpp"
@@ -41,7 +42,16 @@ class SpeechCorpus : public ::testing::Test {
     auto set = recogniser_->SetGrammar(grammar);
     ASSERT_TRUE(set) << set.error().message;
   }
-  static void TearDownTestSuite() { recogniser_.reset(); }
+  static void TearDownTestSuite() {
+    recogniser_.reset();
+    second_.reset();
+  }
+
+  // A second recogniser like the suite's, for a second thread (made on first use).
+  static plan::Recogniser* Second() {
+    if (!second_) second_ = plan::testing::BundledCommandRecogniser(recogniser_->Options());
+    return second_.get();
+  }
 
   // A recogniser whose cepstral mean carries over from one recording to the next, as in a
   // microphone session (RecogniserOptions::reset_cepstral_mean = false).
@@ -63,7 +73,7 @@ class SpeechCorpus : public ::testing::Test {
     score.label = voice.Label() +
                   (std::isfinite(snr_db) ? " " + std::to_string(int(snr_db)) + "dB" : " clean");
     for (std::size_t i = 0; i < sentences.size(); ++i) {
-      const auto wav = folder_ / ("s" + std::to_string(i) + ".wav");
+      const auto wav = folder_ / (voice.Label() + "_s" + std::to_string(i) + ".wav");
       EXPECT_TRUE(plan::testing::Synthesise(voice, sentences[i], wav)) << voice.Label();
       auto audio = plan::ReadSpeechWav(wav);
       if (!audio) {
@@ -94,10 +104,10 @@ class SpeechCorpus : public ::testing::Test {
     return total;
   }
 
-  static std::unique_ptr<plan::Recogniser> recogniser_;
+  static std::unique_ptr<plan::Recogniser> recogniser_, second_;
   stereo::testing::TempFolder folder_;
 };
-std::unique_ptr<plan::Recogniser> SpeechCorpus::recogniser_;
+std::unique_ptr<plan::Recogniser> SpeechCorpus::recogniser_, SpeechCorpus::second_;
 
 const std::vector<Voice> kFlite = {
     {"flite", "slt"}, {"flite", "rms"}, {"flite", "awb"}, {"flite", "kal16"}};
@@ -145,19 +155,43 @@ TEST_F(SpeechCorpus, NoiseIsReported) {
   EXPECT_GE(at20.SentenceAccuracy() + 0.05, at10.SentenceAccuracy());
 }
 
-// The rejection scores (plan/speech_recogniser.hpp) of SENTENCES spoken by VOICES; nothing heard
-// counts as -infinity (rejected at any threshold).
-std::vector<double> Margins(SpeechCorpus& suite, const std::vector<Voice>& voices,
-                            const std::vector<std::string>& sentences) {
+// What the rejection made of SENTENCES spoken by VOICES: the deciding scores
+// (plan/speech_recogniser.hpp; nothing heard counts as -infinity, rejected at any threshold) and
+// the share rejected by the whole rule, the competitor search included.
+struct Judged {
   std::vector<double> margins;
-  for (const Voice& v : voices) {
-    const Score s = suite.Decode(v, sentences);
-    margins.insert(margins.end(), s.margins.begin(), s.margins.end());
-    for (int i = static_cast<int>(s.margins.size()); i < s.sentences; ++i) {
-      margins.push_back(-std::numeric_limits<double>::infinity());
+  int rejected = 0, n = 0;
+  double Rejected() const { return n ? double(rejected) / n : 0.0; }
+};
+// The voices are shared between two threads, each with its own recogniser (every recording is
+// decoded on its own, so the figures do not depend on which one decodes it).
+Judged Judge(SpeechCorpus& suite, const std::vector<Voice>& voices,
+             const std::vector<std::string>& sentences) {
+  std::vector<Score> scores(voices.size());
+  plan::Recogniser* second = SpeechCorpus::Second();
+  auto work = [&](std::size_t first, plan::Recogniser* recogniser) {
+    for (std::size_t k = first; k < voices.size(); k += 2) {
+      scores[k] = suite.Run(voices[k], kClean, sentences, recogniser);
     }
+  };
+  if (second) {
+    std::thread other(work, 1, second);
+    work(0, nullptr);
+    other.join();
+  } else {  // (a failure already reported) one thread
+    work(0, nullptr);
+    work(1, nullptr);
   }
-  return margins;
+  Judged j;
+  for (const Score& s : scores) {
+    j.margins.insert(j.margins.end(), s.margins.begin(), s.margins.end());
+    for (int i = static_cast<int>(s.margins.size()); i < s.sentences; ++i) {
+      j.margins.push_back(-std::numeric_limits<double>::infinity());
+    }
+    j.rejected += s.rejected;
+    j.n += s.sentences;
+  }
+  return j;
 }
 
 double FlaggedAt(const std::vector<double>& margins, double threshold) {
@@ -179,53 +213,63 @@ double TunedThreshold(std::vector<double> in, std::vector<double> out) {
 }
 
 // Issue 8: >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, on
-// sentences (and voices) the threshold was not chosen on. NOT MET: when this was written the
-// first held-out set (35 + 35 sentences, looked at in earlier rounds) met it, 86.7 % / 9.5 %, but
-// the second (30 + 30 sentences written before this rule was measured on them, also spoken by
-// flite rms) did not: 70.8 % of its out-of-grammar sentences flagged (the misses mostly near
-// misses, a command with a word the grammar lacks), 3.3 % of its in-grammar ones; nor the third
-// (30 + 30, written after the second was measured, 20 of its 30 out-of-grammar sentences near
-// misses): 39.2 % / 4.2 %. The floors stand about two sentences under what was measured (before
-// this rule, on the first two sets: 76.2 % / 13.3 % and 71.7 % / 8.3 %). The score compared is the
-// deciding floor's (Utterance::deciding_score), whichever combined decode gave the words. The
-// threshold is chosen on the tuning half here too, by the rule that chose the shipped default,
-// and must agree with it.
+// sentences (and voices) the rule was not chosen on. The deciding score alone (third round,
+// threshold 1.87) met it on the first held-out set (35 + 35 sentences), 86.7 % / 9.5 %, not on
+// the second (30 + 30, also spoken by flite rms), 70.8 % / 3.3 %, nor on the third (30 + 30, 20
+// of its 30 out-of-grammar sentences near misses, a command with a word the grammar lacks),
+// 39.2 % / 4.2 %. The fourth round adds the competitor search (anti-words, its penalty chosen on
+// the tuning set and its near-miss addition, which this test leaves out for time) and measured
+// it on a fourth set written before it was tried (30 + 30, 24 near misses). Checked: the deciding
+// score alone on sets 1-3 as before (the words and scores are unchanged), the whole rule on the
+// tuning set and sets 1-4, floors about two sentences under what was measured, the goal itself
+// where it was met. The score's threshold is chosen on the original tuning half by the rule that
+// chose the shipped default and must agree with it.
 TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
+  namespace t = plan::testing;
   const std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
   const std::vector<Voice> held_out_voices = {
       {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
   std::vector<Voice> fresh_voices = held_out_voices;
   fresh_voices.push_back({"flite", "rms"});
-  const auto in_tuning = Margins(*this, tuning_voices, plan::testing::InGrammarTuning());
-  const auto out_tuning = Margins(*this, tuning_voices, plan::testing::OutOfGrammarTuning());
-  const double tuned = TunedThreshold(in_tuning, out_tuning);
-  const auto in_held = Margins(*this, held_out_voices, plan::testing::InGrammarHeldOut());
-  const auto out_held = Margins(*this, held_out_voices, plan::testing::OutOfGrammarHeldOut());
-  const auto in_fresh = Margins(*this, fresh_voices, plan::testing::InGrammarFreshHeldOut());
-  const auto out_fresh = Margins(*this, fresh_voices, plan::testing::OutOfGrammarFreshHeldOut());
-  const auto in_third = Margins(*this, fresh_voices, plan::testing::InGrammarThirdHeldOut());
-  const auto out_third = Margins(*this, fresh_voices, plan::testing::OutOfGrammarThirdHeldOut());
+  const Judged in_tuning = Judge(*this, tuning_voices, t::InGrammarTuning());
+  const Judged out_tuning = Judge(*this, tuning_voices, t::OutOfGrammarTuning());
+  const double tuned = TunedThreshold(in_tuning.margins, out_tuning.margins);
+  const Judged in_held = Judge(*this, held_out_voices, t::InGrammarHeldOut());
+  const Judged out_held = Judge(*this, held_out_voices, t::OutOfGrammarHeldOut());
+  const Judged in_fresh = Judge(*this, fresh_voices, t::InGrammarFreshHeldOut());
+  const Judged out_fresh = Judge(*this, fresh_voices, t::OutOfGrammarFreshHeldOut());
+  const Judged in_third = Judge(*this, fresh_voices, t::InGrammarThirdHeldOut());
+  const Judged out_third = Judge(*this, fresh_voices, t::OutOfGrammarThirdHeldOut());
+  const Judged in_fourth = Judge(*this, fresh_voices, t::InGrammarFourthHeldOut());
+  const Judged out_fourth = Judge(*this, fresh_voices, t::OutOfGrammarFourthHeldOut());
   const double shipped = recogniser_->Options().rejection_margin;
-  std::printf("rejection threshold: tuned here %.2f, shipped %.2f\n", tuned, shipped);
-  std::printf("%-32s %12s %12s\n", "set", "in-grammar", "out-of-gr.");
-  for (const auto& [name, in, out, threshold] :
-       {std::tuple{"tuning (tuned threshold)", &in_tuning, &out_tuning, tuned},
-        {"held out (tuned threshold)", &in_held, &out_held, tuned},
-        {"held out (shipped)", &in_held, &out_held, shipped},
-        {"second held out (shipped)", &in_fresh, &out_fresh, shipped},
-        {"third held out (shipped)", &in_third, &out_third, shipped}}) {
-    std::printf("%-32s %11.1f%% %11.1f%%\n", name, 100 * FlaggedAt(*in, threshold),
-                100 * FlaggedAt(*out, threshold));
+  std::printf("rejection threshold: tuned here %.2f, shipped %.2f; anti-words %zu, penalty %.1f\n",
+              tuned, shipped, recogniser_->Options().anti_words,
+              recogniser_->Options().anti_word_penalty);
+  std::printf("%-28s %24s %24s\n", "set: in / out flagged", "deciding score alone", "whole rule");
+  for (const auto& [name, in, out] : {std::tuple{"tuning", &in_tuning, &out_tuning},
+                                      {"first held out", &in_held, &out_held},
+                                      {"second held out", &in_fresh, &out_fresh},
+                                      {"third held out", &in_third, &out_third},
+                                      {"fourth held out", &in_fourth, &out_fourth}}) {
+    std::printf("%-28s %10.1f%% / %8.1f%% %10.1f%% / %8.1f%%\n", name,
+                100 * FlaggedAt(in->margins, shipped), 100 * FlaggedAt(out->margins, shipped),
+                100 * in->Rejected(), 100 * out->Rejected());
   }
-  for (const auto& [name, m] : {std::pair{"in tuning", &in_tuning},
+  std::printf("original tuning half at the tuned threshold: %.1f %% / %.1f %%\n",
+              100 * FlaggedAt(in_tuning.margins, tuned),
+              100 * FlaggedAt(out_tuning.margins, tuned));
+  for (const auto& [name, j] : {std::pair{"in tuning", &in_tuning},
                                 {"out tuning", &out_tuning},
                                 {"in held out", &in_held},
                                 {"out held out", &out_held},
                                 {"in 2nd held", &in_fresh},
                                 {"out 2nd held", &out_fresh},
                                 {"in 3rd held", &in_third},
-                                {"out 3rd held", &out_third}}) {
-    std::vector<double> v = *m;
+                                {"out 3rd held", &out_third},
+                                {"in 4th held", &in_fourth},
+                                {"out 4th held", &out_fourth}}) {
+    std::vector<double> v = j->margins;
     std::sort(v.begin(), v.end());
     std::printf("  %-14s", name);
     for (double x : v) std::printf(" %.2f", x);
@@ -234,24 +278,40 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   EXPECT_NEAR(tuned, shipped, 0.05);
   std::printf(
       "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
-      "in-grammar ones; measured %.1f %% / %.1f %% (first set), %.1f %% / %.1f %% (second), "
-      "%.1f %% / %.1f %% (third)\n",
-      100 * FlaggedAt(out_held, shipped), 100 * FlaggedAt(in_held, shipped),
-      100 * FlaggedAt(out_fresh, shipped), 100 * FlaggedAt(in_fresh, shipped),
-      100 * FlaggedAt(out_third, shipped), 100 * FlaggedAt(in_third, shipped));
-  // First held-out set: 10 of 105 in-grammar and 91 of 105 out-of-grammar sentences flagged when
-  // this was written (the goal holds); the floors allow two sentences either way: at most 12, at
-  // least 89.
-  EXPECT_LE(FlaggedAt(in_held, shipped), 0.12);
-  EXPECT_GE(FlaggedAt(out_held, shipped), 0.84);
-  // Second held-out set: 4 of 120 and 85 of 120 (the out-of-grammar half is not met): at most 7,
-  // at least 82.
-  EXPECT_LE(FlaggedAt(in_fresh, shipped), 0.06);
-  EXPECT_GE(FlaggedAt(out_fresh, shipped), 0.68);
-  // Third held-out set (two thirds of its out-of-grammar sentences near misses): 5 of 120 and 47
-  // of 120: at most 7, at least 45.
-  EXPECT_LE(FlaggedAt(in_third, shipped), 0.06);
-  EXPECT_GE(FlaggedAt(out_third, shipped), 0.37);
+      "in-grammar ones; measured (whole rule) %.1f %% / %.1f %% (first set), %.1f %% / %.1f %% "
+      "(second), %.1f %% / %.1f %% (third), %.1f %% / %.1f %% (fourth)\n",
+      100 * out_held.Rejected(), 100 * in_held.Rejected(), 100 * out_fresh.Rejected(),
+      100 * in_fresh.Rejected(), 100 * out_third.Rejected(), 100 * in_third.Rejected(),
+      100 * out_fourth.Rejected(), 100 * in_fourth.Rejected());
+  // The deciding score alone, as in the third round. First held-out set: 10 of 105 in-grammar
+  // and 91 of 105 out-of-grammar recordings flagged (the goal holds): at most 12, at least 89.
+  EXPECT_LE(FlaggedAt(in_held.margins, shipped), 0.12);
+  EXPECT_GE(FlaggedAt(out_held.margins, shipped), 0.84);
+  // Second held-out set: 4 of 120 and 85 of 120: at most 7, at least 82.
+  EXPECT_LE(FlaggedAt(in_fresh.margins, shipped), 0.06);
+  EXPECT_GE(FlaggedAt(out_fresh.margins, shipped), 0.68);
+  // Third held-out set: 5 of 120 and 47 of 120: at most 7, at least 45.
+  EXPECT_LE(FlaggedAt(in_third.margins, shipped), 0.06);
+  EXPECT_GE(FlaggedAt(out_third.margins, shipped), 0.37);
+  // The whole rule (rejected recordings, as measured with the adopted graph; the floors stand two
+  // recordings under, the goal itself where it was met). Tuning half: 2 of 50 in-grammar, 50 of
+  // 50 out-of-grammar.
+  EXPECT_LE(in_tuning.rejected, 4);
+  EXPECT_GE(out_tuning.rejected, 48);
+  // First held-out set: 14 of 105 and 102 of 105 (the in-grammar half is not met).
+  EXPECT_LE(in_held.rejected, 16);
+  EXPECT_GE(out_held.rejected, 100);
+  // Second: 7 of 120 and 114 of 120 (met).
+  EXPECT_LE(in_fresh.rejected, 9);
+  EXPECT_GE(out_fresh.rejected, 112);
+  // Third: 10 of 120 and 106 of 120 (met; the goal's ceiling, 12, is two over).
+  EXPECT_LE(in_third.rejected, 12);
+  EXPECT_GE(out_third.rejected, 104);
+  // Fourth, written before the competitor was tried: 6 of 120 and 112 of 120 (met).
+  EXPECT_LE(in_fourth.rejected, 8);
+  EXPECT_GE(out_fourth.rejected, 110);
+  EXPECT_LE(in_fourth.Rejected(), 0.10);
+  EXPECT_GE(out_fourth.Rejected(), 0.80);
 }
 
 }  // namespace
