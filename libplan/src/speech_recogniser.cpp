@@ -220,9 +220,9 @@ fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& j
 // inside a command: from every state that has a word to say next a null transition leads to a
 // hub, left by any anti-word at LOGP to a second hub, from which null transitions lead to every
 // state but the start. So an anti-word may stand in for any word of a command or come between
-// two, but not before a whole command or after one (where it took the quiet around an 8 kHz
-// recording). One shared hub: a hub per state made the search prune the command path itself. A
-// new graph: an FSG's states are fixed when it is made.
+// two, but not before its first word nor after a command with nothing left to say (where it took
+// the quiet around an 8 kHz recording). One shared hub: a hub per state made the search prune the
+// command path itself. A new graph: an FSG's states are fixed when it is made.
 fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>& anti_words,
                            int32 logp) {
   const int n = fsg_model_n_state(commands);

@@ -29,6 +29,12 @@
 // gives the words; the second (low-passed) floor's score above decides the rejection
 // (RecogniserOptions::deciding_floor), whichever decode gave the words.
 //
+// Competing vocabulary: where that score lets an utterance through, the same floor's audio is
+// decoded again by the command grammar with frequent English words the grammar lacks
+// ("anti-words") allowed in place of its words; an anti-word in that search's best path rejects
+// it (a command with one word the grammar lacks is otherwise forced onto the nearest command,
+// and a score over the whole utterance dilutes that one word; RecogniserOptions::anti_words).
+//
 // Word times come from the grammar path's segmentation at 100 frames per second, in seconds from
 // the start of the audio fed since Start(); silence removal is off so pauses keep their length.
 #pragma once
@@ -79,9 +85,10 @@ struct RecogniserOptions {
   // reject, the deciding floor's audio is decoded once more by a competitor search, the command
   // grammar with the first anti_words words of FrequentEnglishWords() (not the grammar's own
   // words, nor a word pronounced like one of them, nor one of fewer than anti_word_min_phones
-  // phones) allowed anywhere: in place of a command's word or between two, each at a cost of
-  // anti_word_penalty (natural log, on top of -wip). The utterance is rejected when the
-  // competitor's best path holds an anti-word. 0 anti_words: no competitor search.
+  // phones) allowed inside a command: in place of any of its words or between two (not before its
+  // first word nor after a command with nothing left to say), each at a cost of anti_word_penalty
+  // (natural log, on top of -wip). The utterance is rejected when the competitor's best path holds
+  // an anti-word. 0 anti_words: no competitor search.
   std::size_t anti_words = 300;
   std::size_t anti_word_min_phones = 3;
   double anti_word_penalty = 70.0;
