@@ -30,6 +30,7 @@ add_library(plan_speech STATIC
   src/speech_enroll.cpp
   src/speech_enroll_files.cpp
   src/speech_grammar.cpp
+  src/speech_graphs.cpp
   src/speech_match.cpp
   src/speech_microphone.cpp
   src/speech_recogniser.cpp

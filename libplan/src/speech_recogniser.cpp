@@ -13,7 +13,6 @@
 #include <err.h>
 #include <feat.h>
 #include <fsg_model.h>
-#include <jsgf.h>
 #include <logmath.h>
 #include <pocketsphinx.h>
 
@@ -24,11 +23,19 @@
 #include <optional>
 #include <random>
 #include <set>
-#include <sstream>
 #include <vector>
+
+#include "speech_graphs.hpp"
 
 namespace plan {
 namespace {
+
+using speech_graphs::AntiWords;
+using speech_graphs::BaseWord;
+using speech_graphs::CompileWithNonRhoticVariants;
+using speech_graphs::IsFiller;
+using speech_graphs::LookUp;
+using speech_graphs::WithAntiWords;
 
 constexpr double kFramesPerSecond = 100.0;  // -frate 100
 // Path scores are in the decoder's log base with acoustic scores shifted right by
@@ -59,16 +66,6 @@ struct Segment {
   int sf, ef;  // frames, inclusive
   int32 ascr;  // acoustic score, decoder log base (shifted)
 };
-
-bool IsFiller(const std::string& word) {
-  return word.empty() || word[0] == '<' || word[0] == '[' || word == "(NULL)";
-}
-
-// "can(2)" -> "can".
-std::string BaseWord(const std::string& word) {
-  const auto paren = word.find('(');
-  return paren == std::string::npos || paren == 0 ? word : word.substr(0, paren);
-}
 
 // White Gaussian noise, low-passed by n[t] = a n[t-1] + w[t] (a = the floor's tilt; its power
 // is var(w) / (1 - a^2)), at the floor's level under a block's loudest power. Fixed seed: the
@@ -158,130 +155,6 @@ std::vector<mfcc_t> CepstralMean(ps_decoder_t* ps) {
 void SetCepstralMean(ps_decoder_t* ps, const std::vector<mfcc_t>& mean) {
   feat_t* feat = ps_get_feat(ps);
   if (!mean.empty() && feat && feat->cmn_struct) cmn_live_set(feat->cmn_struct, mean.data());
-}
-
-// WORD's first pronunciation with a word-final R after a vowel said as a schwa ("there" DH EH R
-// -> DH EH AH), as a non-rhotic speaker says it; empty when it has none.
-std::string NonRhoticPronunciation(const std::string& phones) {
-  static const std::set<std::string> kVowels = {"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER",
-                                                "EY", "IH", "IY", "OW", "OY", "UH", "UW"};
-  std::vector<std::string> p;
-  std::stringstream in(phones);
-  for (std::string x; in >> x;) p.push_back(x);
-  if (p.size() < 2 || p.back() != "R" || !kVowels.count(p[p.size() - 2])) return {};
-  p.back() = "AH";
-  std::string out;
-  for (const std::string& x : p) out += (out.empty() ? "" : " ") + x;
-  return out;
-}
-
-std::string LookUp(ps_decoder_t* ps, const std::string& word) {
-  char* phones = ps_lookup_word(ps, word.c_str());
-  if (!phones) return {};
-  std::string s = phones;
-  ckd_free(phones);
-  return s;
-}
-
-// JSGF compiled as ps_set_jsgf_string does (the public rule, the decoder's -lw), with (VARIANTS)
-// each word's non-rhotic pronunciation added to the dictionary as WORD(k) and to the graph as an
-// alternative of WORD. Null when the grammar does not compile.
-fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& jsgf,
-                                          bool variants) {
-  jsgf_t* grammar = jsgf_parse_string(jsgf.c_str(), nullptr);
-  if (!grammar) return nullptr;
-  jsgf_rule_t* rule = jsgf_get_public_rule(grammar);
-  fsg_model_t* fsg =
-      rule ? jsgf_build_fsg(grammar, rule, ps_get_logmath(ps),
-                            static_cast<float>(cmd_ln_float32_r(ps_get_config(ps), "-lw")))
-           : nullptr;
-  jsgf_grammar_free(grammar);
-  if (!fsg || !variants) return fsg;
-  const int n = fsg_model_n_word(fsg);
-  for (int w = 0; w < n; ++w) {
-    const std::string word = fsg_model_word_str(fsg, w);
-    const std::string variant = NonRhoticPronunciation(LookUp(ps, word));
-    if (variant.empty()) continue;
-    // The first free WORD(k), or the one already holding this pronunciation (a grammar set again).
-    for (int k = 2;; ++k) {
-      const std::string name = word + "(" + std::to_string(k) + ")";
-      const std::string known = LookUp(ps, name);
-      if (known.empty() && ps_add_word(ps, name.c_str(), variant.c_str(), FALSE) < 0) break;
-      if (known.empty() || known == variant) {
-        fsg_model_add_alt(fsg, word.c_str(), name.c_str());
-        break;
-      }
-    }
-  }
-  return fsg;
-}
-
-// COMMANDS (a compiled command grammar, not yet given to a search) with ANTI_WORDS allowed
-// inside a command: from every state that has a word to say next a null transition leads to a
-// hub, left by any anti-word at LOGP to a second hub, from which null transitions lead to every
-// state but the start. So an anti-word may stand in for any word of a command or come between
-// two, but not before its first word nor after a command with nothing left to say (where it took
-// the quiet around an 8 kHz recording). One shared hub: a hub per state made the search prune the
-// command path itself. A new graph: an FSG's states are fixed when it is made.
-fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>& anti_words,
-                           int32 logp) {
-  const int n = fsg_model_n_state(commands);
-  const int in = n, out = n + 1;  // the hubs
-  fsg_model_t* fsg = fsg_model_init("competitors", commands->lmath, fsg_model_lw(commands), n + 2);
-  fsg->start_state = fsg_model_start_state(commands);
-  fsg->final_state = fsg_model_final_state(commands);
-  std::vector<std::pair<std::string, std::string>> alternatives;  // (word, variant)
-  std::vector<char> says(static_cast<std::size_t>(n), 0);         // has a word arc
-  for (int i = 0; i < n; ++i) {
-    for (fsg_arciter_t* it = fsg_model_arcs(commands, i); it; it = fsg_arciter_next(it)) {
-      const fsg_link_t* link = fsg_arciter_get(it);
-      const int wid = fsg_link_wid(link);
-      if (wid < 0) {
-        fsg_model_null_trans_add(fsg, i, fsg_link_to_state(link), fsg_link_logs2prob(link));
-        continue;
-      }
-      const std::string word = fsg_model_word_str(commands, wid);
-      if (fsg_model_is_alt(commands, wid)) {
-        alternatives.emplace_back(BaseWord(word), word);
-        continue;
-      }
-      fsg_model_trans_add(fsg, i, fsg_link_to_state(link), fsg_link_logs2prob(link),
-                          fsg_model_word_add(fsg, word.c_str()));
-      says[static_cast<std::size_t>(i)] = 1;
-    }
-  }
-  for (const std::string& w : anti_words)
-    fsg_model_trans_add(fsg, in, out, logp, fsg_model_word_add(fsg, w.c_str()));
-  for (int i = 0; i < n; ++i) {
-    if (says[static_cast<std::size_t>(i)]) fsg_model_null_trans_add(fsg, i, in, 0);
-    if (i != fsg_model_start_state(commands)) fsg_model_null_trans_add(fsg, out, i, 0);
-  }
-  std::sort(alternatives.begin(), alternatives.end());
-  alternatives.erase(std::unique(alternatives.begin(), alternatives.end()), alternatives.end());
-  for (const auto& [word, variant] : alternatives)
-    fsg_model_add_alt(fsg, word.c_str(), variant.c_str());
-  glist_free(fsg_model_null_trans_closure(fsg, nullptr));
-  return fsg;
-}
-
-// The first COUNT words of FrequentEnglishWords() that the dictionary pronounces with at least
-// MIN_PHONES phones, other than GRAMMAR's words and words pronounced like one of them.
-std::vector<std::string> AntiWords(ps_decoder_t* ps, fsg_model_t* grammar, std::size_t count,
-                                   std::size_t min_phones) {
-  std::set<std::string> spoken;
-  for (int w = 0; w < fsg_model_n_word(grammar); ++w)
-    spoken.insert(LookUp(ps, fsg_model_word_str(grammar, w)));
-  std::vector<std::string> out;
-  for (const std::string& word : FrequentEnglishWords()) {
-    if (out.size() >= count) break;
-    if (fsg_model_word_id(grammar, word.c_str()) >= 0) continue;
-    const std::string phones = LookUp(ps, word);
-    std::stringstream in(phones);
-    std::size_t n = 0;
-    for (std::string x; in >> x;) ++n;
-    if (n >= min_phones && !spoken.count(phones)) out.push_back(word);
-  }
-  return out;
 }
 
 }  // namespace
