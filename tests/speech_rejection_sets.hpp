@@ -453,4 +453,80 @@ inline const std::vector<std::string>& OutOfGrammarFourthHeldOut() {
   return kSet;
 }
 
+// A fifth held-out set, written 2026-12-13 (fifth round) before anything was measured on it and
+// before any rule of that round was tried, after the first four had been seen: 30 + 30 new
+// sentences for the second to fourth sets' four voices; out of grammar: 24 near misses (a
+// command with one word the grammar lacks) and 6 questions and chatter, with words no other set
+// uses.
+inline const std::vector<std::string>& InGrammarFifthHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put the straw next to the can",
+      "put that onto the book",
+      "move the bottle into the box",
+      "move this next to the can",
+      "bring my cup onto the book",
+      "bring the straw here",
+      "carry the box there",
+      "carry this onto the plate",
+      "place the cup next to the bottle",
+      "place that in the box",
+      "set the can on the box",
+      "set this here",
+      "pick up the box",
+      "pick the straw up",
+      "pick up this bottle",
+      "take the box",
+      "take that cup",
+      "lift the can",
+      "grasp my cup",
+      "give me the spoon",
+      "give the cup to me",
+      "hand me the book",
+      "hand the plate to me",
+      "pour the bottle into this cup",
+      "pour that can into the cup",
+      "that is a bottle",
+      "this is a straw",
+      "this is a knife",
+      "a pencil is a straw",
+      "a bowl is a plate",
+  };
+  return kSet;
+}
+inline const std::vector<std::string>& OutOfGrammarFifthHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "pick up the magazine",
+      "put the spoon in the oven",
+      "hand me the wrench",
+      "give me the napkin",
+      "take the envelope",
+      "move the plate onto the stool",
+      "bring the cup inside",
+      "put the box alongside the book",
+      "lift the crate",
+      "carry the bottle home",
+      "place the spoon inside the box",
+      "set the book upon the box",
+      "pour the lemonade into my cup",
+      "grasp the rail",
+      "give me the mustard",
+      "pick up the glove",
+      "hand me my scarf",
+      "take the medicine",
+      "move the can backwards",
+      "bring the spoon first",
+      "put the bottle opposite the box",
+      "shake the bottle",
+      "wipe the plate",
+      "squeeze the bottle",
+      "what a lovely afternoon",
+      "turn up the heating",
+      "where are my slippers",
+      "did the postman come",
+      "i need a nap",
+      "thanks a lot",
+  };
+  return kSet;
+}
+
 }  // namespace plan::testing

@@ -38,7 +38,7 @@ TEST(SpeechGrammar, EveryCommandFormIsASentence) {
        {&plan::testing::CommandCorpus(), &plan::testing::InGrammarTuning(),
         &plan::testing::InGrammarHeldOut(), &plan::testing::InGrammarFreshHeldOut(),
         &plan::testing::InGrammarThirdHeldOut(), &plan::testing::InGrammarNearMissTuning(),
-        &plan::testing::InGrammarFourthHeldOut()}) {
+        &plan::testing::InGrammarFourthHeldOut(), &plan::testing::InGrammarFifthHeldOut()}) {
     for (const std::string& s : *set) EXPECT_TRUE(typed.Say(s).understood) << s;
   }
 }
@@ -50,8 +50,8 @@ TEST(SpeechGrammar, OutOfGrammarSentencesAreNotSentences) {
   for (const auto* set :
        {&plan::testing::OutOfGrammarTuning(), &plan::testing::OutOfGrammarHeldOut(),
         &plan::testing::OutOfGrammarFreshHeldOut(), &plan::testing::OutOfGrammarThirdHeldOut(),
-        &plan::testing::OutOfGrammarNearMissTuning(),
-        &plan::testing::OutOfGrammarFourthHeldOut()}) {
+        &plan::testing::OutOfGrammarNearMissTuning(), &plan::testing::OutOfGrammarFourthHeldOut(),
+        &plan::testing::OutOfGrammarFifthHeldOut()}) {
     for (const std::string& s : *set) {
       const plan::Utterance u = typed.Say(s);
       EXPECT_FALSE(u.understood) << s;
