@@ -67,14 +67,24 @@ StripeExtractionOptions RidgeExtractionOptions() {
   return options;
 }
 
-cv::Mat AverageThreeRows(const cv::Mat& image) {
-  if (image.empty() || image.type() != CV_8UC1) return image;
-  const cv::Mat1b in = image;
-  cv::Mat1b averaged(in.size());
+namespace {
+
+// AverageThreeRows into `out`, whose memory is reused when it has the image's size already.
+void AverageThreeRowsInto(const cv::Mat1b& in, cv::Mat& out) {
+  out.create(in.size(), CV_8UC1);
   const stripe_scan::AverageRowFunction average = stripe_scan::SelectAverageRow();
   for (int y = 0; y < in.rows; ++y) {
-    average(in[std::max(y - 1, 0)], in[y], in[std::min(y + 1, in.rows - 1)], in.cols, averaged[y]);
+    average(in[std::max(y - 1, 0)], in[y], in[std::min(y + 1, in.rows - 1)], in.cols,
+            out.ptr<std::uint8_t>(y));
   }
+}
+
+}  // namespace
+
+cv::Mat AverageThreeRows(const cv::Mat& image) {
+  if (image.empty() || image.type() != CV_8UC1) return image;
+  cv::Mat averaged;
+  AverageThreeRowsInto(image, averaged);
   return averaged;
 }
 
@@ -84,8 +94,11 @@ Expected<StripeExtraction> ExtractCrossRidges(const cv::Mat& image,
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
     return Error{"cross ridges need an 8-bit grey or colour image"};
   }
-  cv::Mat grey = image, transposed;
+  cv::Mat grey = image;
   if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  // Kept from one frame to the next on each thread (as the extractor's own memory is, see
+  // stripes.cpp): a fresh 300 kB image a frame cost page faults that could exceed the transpose.
+  thread_local cv::Mat transposed;
   if (const stripe_scan::TransposeFunction transpose = stripe_scan::SelectTranspose()) {
     transposed.create(grey.cols, grey.rows, CV_8UC1);
     transpose(grey.data, grey.step, grey.rows, grey.cols, transposed.data, transposed.step);
@@ -168,11 +181,17 @@ Expected<SceneStripes> Extract(const Scene& scene, const StripeExtractionOptions
     if (average_rows) {
       along.min_threshold_dn = std::max(1.0, ridges->min_threshold_dn / std::sqrt(3.0));
     }
-    auto left_ridges = ExtractStripes(average_rows ? AverageThreeRows(left_ambient) : left_ambient,
-                                      cv::Mat(), along);
+    // The averaged images are kept from one frame to the next on each thread (see
+    // ExtractCrossRidges), the left one's memory reused for the right.
+    thread_local cv::Mat averaged;
+    auto ridge_image = [&](const cv::Mat& ambient) -> const cv::Mat& {
+      if (!average_rows || ambient.type() != CV_8UC1) return ambient;
+      AverageThreeRowsInto(ambient, averaged);
+      return averaged;
+    };
+    auto left_ridges = ExtractStripes(ridge_image(left_ambient), cv::Mat(), along);
     if (!left_ridges) return Error{"left ambient: " + left_ridges.error().message};
-    auto right_ridges = ExtractStripes(
-        average_rows ? AverageThreeRows(right_ambient) : right_ambient, cv::Mat(), along);
+    auto right_ridges = ExtractStripes(ridge_image(right_ambient), cv::Mat(), along);
     if (!right_ridges) return Error{"right ambient: " + right_ridges.error().message};
     out.ridges_left = std::move(*left_ridges);
     out.ridges_right = std::move(*right_ridges);

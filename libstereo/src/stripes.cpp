@@ -162,7 +162,7 @@ struct RowRecord {
 template <typename T>
 class Buffer {
  public:
-  explicit Buffer(std::size_t capacity) : data_(new T[capacity]), capacity_(capacity) {}
+  Buffer() = default;
   T* data() { return data_.get(); }
   const T& operator[](std::size_t i) const { return data_[i]; }
   // Makes room for `needed` elements, keeping the first `used`.
@@ -177,7 +177,7 @@ class Buffer {
 
  private:
   std::unique_ptr<T[]> data_;
-  std::size_t capacity_;
+  std::size_t capacity_ = 0;
 };
 
 // The chunk pool (see kChunkRows): rows, each chunk's link to the one before it (-1 at a
@@ -198,7 +198,9 @@ void FreeChunks(ChunkPool& pool, int chunk) {
 // Copies a finished segment out of the chunks, and smooths its x (see the header).
 class Finisher {
  public:
-  explicit Finisher(int smooth_rows) : smooth_rows_(smooth_rows) {}
+  // `prefix` is room for the smoothing's prefix sums, kept from one image to the next.
+  Finisher(int smooth_rows, std::vector<double>& prefix)
+      : smooth_rows_(smooth_rows), prefix_(prefix) {}
 
   // Copies out the segment of rows first_y .. last_y whose last chunk is `chunk`, and gives its
   // chunks back.
@@ -255,7 +257,7 @@ class Finisher {
 
  private:
   int smooth_rows_;
-  std::vector<double> prefix_;
+  std::vector<double>& prefix_;
   std::vector<StripeSegment> done_;
 };
 
@@ -389,6 +391,29 @@ LinkRow(const RowWalk& walk, ChunkPool& pool, std::size_t& ended_count) {
   return static_cast<std::size_t>(out - walk.next);
 }
 
+// The extractor's working memory, kept from one image to the next on each thread: a frame
+// extracts five images (both stripe images, three ambient ridge passes), and allocating the chunk
+// pool and the row buffers afresh for each one let the C library give the memory back to the
+// system and take it again, so that every image paid page faults for the pages it wrote,
+// depending on the heap's state (in one program the cross-ridge pass took 0.68 ms, 46 faults a
+// call, instead of 0.07 ms). It holds about 0.4 MB a thread for 640-pixel rows.
+struct Scratch {
+  std::vector<std::uint8_t> d;
+  std::vector<std::int32_t> candidates;
+  std::vector<Peak> peaks;
+  Buffer<RowRecord> chunk_rows;
+  Buffer<int> chunk_previous, free_chunks;
+  Buffer<ActiveEntry> active, next, ended;
+  std::vector<double> prefix;
+};
+
+// Grows `v` to at least `n` elements (never shrinks it, so that its memory is kept).
+template <typename T>
+T* AtLeast(std::vector<T>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+  return v.data();
+}
+
 }  // namespace
 
 Expected<void> StripeExtractionOptions::Validate() const {
@@ -439,30 +464,38 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
       std::clamp(options.noise_k * result.noise_sigma_dn, options.min_threshold_dn, 255.0);
   const auto threshold = static_cast<std::uint8_t>(std::ceil(result.threshold_dn));
 
-  std::vector<std::uint8_t> d(width);
-  std::vector<std::int32_t> candidates(width + 2);
+  thread_local Scratch scratch;
+  std::uint8_t* const d = AtLeast(scratch.d, static_cast<std::size_t>(width));
+  std::int32_t* const candidates = AtLeast(scratch.candidates, static_cast<std::size_t>(width) + 2);
   // Rows scanned by the sparse version while the row before held fewer than one candidate in
   // 32 pixels (both give the same candidates).
   const stripe_scan::ScanRowFunction scan_row = stripe_scan::SelectScanRow();
   const stripe_scan::ScanRowFunction scan_sparse_row = stripe_scan::SelectScanSparseRow();
   int candidates_before = width;
   // Room for a row's peaks and one sentinel.
-  std::vector<Peak> peaks(width / 2 + 2);
+  const std::size_t peak_room = static_cast<std::size_t>(width) / 2 + 2;
+  Peak* const peaks = AtLeast(scratch.peaks, peak_room);
   // The chunk pool: a chunk is taken for a peak that starts a segment, and for every
   // kChunkRows-th row of one, a filled gap's rows included (so at most two a peak).
-  const std::size_t initial_chunks = 4 * peaks.size();
-  Buffer<RowRecord> chunk_rows(initial_chunks * kChunkRows);
-  Buffer<int> chunk_previous(initial_chunks), free_chunks(initial_chunks);
+  const std::size_t initial_chunks = 4 * peak_room;
+  Buffer<RowRecord>& chunk_rows = scratch.chunk_rows;
+  Buffer<int>&chunk_previous = scratch.chunk_previous, &free_chunks = scratch.free_chunks;
+  chunk_rows.Reserve(initial_chunks * kChunkRows, 0);
+  chunk_previous.Reserve(initial_chunks, 0);
+  free_chunks.Reserve(initial_chunks, 0);
   ChunkPool pool{nullptr, nullptr, nullptr, 0, 0};
   // Active segments: those of the previous rows (at most all of max_gap_rows + 1 rows' peaks),
   // sorted by x, in an array that ends in two +infinity sentinels, so that the walk below needs
   // no bounds checks.
   constexpr float kFar = std::numeric_limits<float>::infinity();
   constexpr ActiveEntry kSentinel = {kFar, 0, 0, 0};
-  Buffer<ActiveEntry> active(peaks.size() + 2), next(peaks.size() + 2), ended(peaks.size());
+  Buffer<ActiveEntry>&active = scratch.active, &next = scratch.next, &ended = scratch.ended;
+  active.Reserve(peak_room + 2, 0);
+  next.Reserve(peak_room + 2, 0);
+  ended.Reserve(peak_room, 0);
   active.data()[0] = active.data()[1] = kSentinel;
   std::size_t active_count = 0;
-  Finisher finisher(options.smooth_rows);
+  Finisher finisher(options.smooth_rows, scratch.prefix);
   // Hysteresis, as in Canny's edge linking: a segment grows through peaks above the threshold
   // but is kept only if it is long enough and one of them reaches strong_factor times it; chains
   // of noise peaks rarely do.
@@ -475,18 +508,17 @@ Expected<StripeExtraction> ExtractStripes(const cv::Mat& stripes_in, const cv::M
   const int max_gap = options.max_gap_rows;
   const bool has_ambient = !ambient.empty();
   // The walk's fixed fields; the others are set for each row.
-  RowWalk walk{0,       peaks.data(),       0,     nullptr, 0, nullptr, nullptr, step,
-               max_gap, options.min_length, strong};
+  RowWalk walk{0,     peaks, 0, nullptr, 0, nullptr, nullptr, step, max_gap, options.min_length,
+               strong};
   for (int y = 0; y < height; ++y) {
     // Without an ambient image d is the stripe row itself, read in place.
     const std::uint8_t* const ambient_row = has_ambient ? ambient[y] : nullptr;
-    std::uint8_t* const d_row = ambient_row ? d.data() : nullptr;
+    std::uint8_t* const d_row = ambient_row ? d : nullptr;
     const int candidate_count = (32 * candidates_before < width ? scan_sparse_row : scan_row)(
-        stripes[y], ambient_row, width, options.prominence_radius, threshold, d_row,
-        candidates.data());
+        stripes[y], ambient_row, width, options.prominence_radius, threshold, d_row, candidates);
     candidates_before = candidate_count;
     const int peak_count = PeakCentres(ambient_row ? d_row : stripes[y], stripes[y], width,
-                                       candidates.data(), candidate_count, peaks.data());
+                                       candidates, candidate_count, peaks);
     result.peaks += peak_count;
 
     // Linking (LinkRow).
