@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -333,6 +334,87 @@ TEST(Segmentation, ARidgeLyingOnTheTableIsAThinObject) {
   ASSERT_EQ(bridged.blobs.size(), 2u);
   EXPECT_NEAR(bridged.blobs[1].size.x(), 0.32, 1e-6);
   EXPECT_NEAR(bridged.blobs[1].centroid.y(), -0.04, 1e-6);
+}
+
+TEST(Segmentation, ARidgeThatRunsOnBeyondItsObjectKeepsTheRowsAlongIt) {
+  // A straw's ridge, 20 cm at 4 mm (101 points), that climbs a neighbour's edge from 2 to 8 cm
+  // for 30 more: 77 % of its points lie between the heights, under ridge_min_share (80 %), but
+  // all of those from the first to the last. One thin object, the straw's 20 cm.
+  std::vector<stereo::StripePolyline> stripes;
+  AddBoxTop(stripes, {0.70, 0.0}, 0.0, {0.06, 0.06}, 0.10);
+  const auto first = stereo::SegmentObjects(stripes, {});
+  ASSERT_TRUE(first.has_value());
+  stereo::StripePolyline climbing = Ridge(0.50, -0.10, 0.10, 0.004);
+  for (int k = 1; k <= 30; ++k) {
+    climbing.points.emplace_back(0.50, 0.10 + 0.002 * k, 0.02 + 0.002 * k);
+  }
+  stereo::Segmentation out = *first;
+  stereo::AddRidgeObjects(std::vector{climbing}, {}, out);
+  ASSERT_EQ(out.blobs.size(), 2u);
+  EXPECT_EQ(out.ridge_objects, 1);
+  EXPECT_NEAR(out.blobs[1].size.x(), 0.20, 1e-6);
+  EXPECT_NEAR(out.blobs[1].centroid.y(), 0.0, 1e-6);
+  // Run on in the middle instead (30 of its points 5 cm up between two 10 cm halves), the share
+  // counts every row: not a thin object.
+  stereo::StripePolyline bumped = Ridge(0.50, -0.16, -0.06, 0.004);
+  for (const auto& p : Ridge(0.50, -0.058, 0.0, 0.05).points) bumped.points.push_back(p);
+  for (const auto& p : Ridge(0.50, 0.002, 0.10, 0.004).points) bumped.points.push_back(p);
+  stereo::Segmentation none = *first;
+  stereo::AddRidgeObjects(std::vector{bumped}, {}, none);
+  EXPECT_EQ(none.blobs.size(), 1u);
+}
+
+TEST(Segmentation, AThinBlobAcrossARidgeGivesWayOneAlongItIsTheSameObject) {
+  // The stripes' thin pass found a 6 cm thin object; a ridge along world Y at x = 0.50 comes
+  // within thin_clearance_m of it. A stripe on the table gives points in no blob.
+  std::vector<stereo::StripePolyline> stripes;
+  AddBoxTop(stripes, {0.70, 0.0}, 0.0, {0.06, 0.06}, 0.10);
+  stripes.push_back(Ridge(0.30, -0.10, 0.10, 0.0));
+  const auto first = stereo::SegmentObjects(stripes, {});
+  ASSERT_TRUE(first.has_value());
+  ASSERT_EQ(first->blobs.size(), 1u);
+  auto with_thin = [&](const Eigen::Vector2d& centre, double yaw) {
+    stereo::Segmentation out = *first;
+    stereo::Blob thin;
+    thin.id = 1;
+    thin.centroid = Eigen::Vector3d(centre.x(), centre.y(), 0.0025);
+    thin.yaw = yaw;
+    thin.size = Eigen::Vector3d(0.06, 0.005, 0.005);
+    thin.height = 0.005;
+    const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw)), across(-along.y(), along.x());
+    for (const auto& [a, b] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+      thin.footprint_hull.push_back(centre + a * 0.03 * along + b * 0.0025 * across);
+    }
+    thin.points = 2;
+    out.blobs.push_back(thin);
+    out.thin_objects = 1;
+    // Two of the table's points stand for its members.
+    int marked = 0;
+    for (int& label : out.labels) {
+      if (label < 0 && marked < 2) label = 1, ++marked;
+    }
+    EXPECT_EQ(marked, 2);
+    return out;
+  };
+  const std::vector<stereo::StripePolyline> ridge = {Ridge(0.50, -0.10, 0.10, 0.004)};
+  // At right angles, from x = 0.51 to 0.57 at y = 0: it gives way to the ridge, and its points
+  // are no blob's.
+  stereo::Segmentation across = with_thin({0.54, 0.0}, 0.0);
+  stereo::AddRidgeObjects(ridge, {}, across);
+  ASSERT_EQ(across.blobs.size(), 2u);
+  EXPECT_EQ(across.ridge_objects, 1);
+  EXPECT_EQ(across.thin_objects, 1);
+  EXPECT_EQ(across.blobs[1].id, 1);
+  EXPECT_NEAR(across.blobs[1].size.x(), 0.20, 1e-6);
+  EXPECT_EQ(std::count(across.labels.begin(), across.labels.end(), 1), 0);
+  // Along the ridge's line, beyond its end (y 0.12 to 0.18): the same straw, found already.
+  stereo::Segmentation along = with_thin({0.50, 0.15}, std::numbers::pi / 2);
+  stereo::AddRidgeObjects(ridge, {}, along);
+  ASSERT_EQ(along.blobs.size(), 2u);
+  EXPECT_EQ(along.ridge_objects, 0);
+  EXPECT_EQ(along.thin_objects, 1);
+  EXPECT_NEAR(along.blobs[1].centroid.y(), 0.15, 1e-9);
+  EXPECT_EQ(std::count(along.labels.begin(), along.labels.end(), 1), 2);
 }
 
 TEST(Segmentation, EveryBandCountVersionCountsWhatTheFormulaDoes) {

@@ -393,36 +393,99 @@ void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationO
   using segmentation_internal::BlobClearance;
   using segmentation_internal::JoinLinePieces;
   using segmentation_internal::LineObject;
-  const BlobClearance clearance(out.blobs, options.thin_clearance_m);
-  // Each ridge's points between the two heights, when enough of them and none near a blob.
+  using segmentation_internal::NearFootprint;
+  // The thin pass's blobs are the last ones; a ridge is kept clear of the others (the solid
+  // blobs) here, and of the thin ones below, by its direction.
+  const std::size_t solid = out.blobs.size() - static_cast<std::size_t>(out.thin_objects);
+  const BlobClearance clearance(
+      std::vector<Blob>(out.blobs.begin(), out.blobs.begin() + static_cast<std::ptrdiff_t>(solid)),
+      options.thin_clearance_m);
+  auto in_heights = [&](const Eigen::Vector3d& p) {
+    const double h = p.z() - options.table_z;
+    return h > options.ridge_min_height_m && h < options.ridge_max_height_m;
+  };
+  // Each ridge's points between the two heights, when enough of them and none near a blob. The
+  // share is of the rows from its first such point to its last: a ridge that runs on beyond the
+  // object's end, up a neighbour's edge, keeps the rows along the object (tuning sets: a straw
+  // whose ridge climbs a can for 19 of its 63 rows).
   std::vector<Eigen::Vector3d> points;
   std::vector<std::vector<int>> pieces;
   for (const StripePolyline& ridge : ridges) {
+    const auto first = std::find_if(ridge.points.begin(), ridge.points.end(), in_heights);
+    const auto last = std::find_if(ridge.points.rbegin(), ridge.points.rend(), in_heights);
+    if (first == ridge.points.end()) continue;
+    const auto span = static_cast<double>(last.base() - first);
     std::vector<int> piece;
     bool clear = true;
-    for (const Eigen::Vector3d& p : ridge.points) {
-      const double h = p.z() - options.table_z;
-      if (!(h > options.ridge_min_height_m && h < options.ridge_max_height_m)) continue;
-      if (clearance.Near(p)) {
+    for (auto p = first; p != last.base(); ++p) {
+      if (!in_heights(*p)) continue;
+      if (clearance.Near(*p)) {
         clear = false;
         break;
       }
       piece.push_back(static_cast<int>(points.size()));
-      points.push_back(p);
+      points.push_back(*p);
     }
     const double needed =
-        std::max<double>(options.ridge_min_points, options.ridge_min_share * ridge.points.size());
+        std::max<double>(options.ridge_min_points, options.ridge_min_share * span);
     if (clear && static_cast<double>(piece.size()) >= needed) pieces.push_back(std::move(piece));
   }
-  // Longest first; pieces of one line are one object.
+  // Longest first; pieces of one line are one object. A thin blob it comes near along its own
+  // line (within 20 degrees) is the same object found by the stripes, and the ridge is dropped; one
+  // that runs across it is not a straw's crossings (those lie along it) and gives way to the
+  // ridge, whose line is the stronger evidence (tuning sets: a spurious thin object at a ball's
+  // foot, at right angles to a straw's ridge, hid the straw).
+  const double cos_along = std::cos(20.0 * std::numbers::pi / 180.0);
+  std::vector<char> dropped(out.blobs.size(), 0);
   for (LineObject& object : JoinLinePieces(points, std::move(pieces), options)) {
     if (object.blob.size.x() < options.ridge_min_length_m) continue;
+    const Blob& line = object.blob;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (const Eigen::Vector2d& v : line.footprint_hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
+    bool same_object = false;
+    std::vector<std::size_t> across;
+    for (std::size_t b = solid; b < dropped.size(); ++b) {
+      const Blob& thin = out.blobs[b];
+      bool near = NearFootprint(line, lo, hi, thin.centroid.head<2>(), options.thin_clearance_m);
+      for (const Eigen::Vector2d& v : thin.footprint_hull) {
+        near = near || NearFootprint(line, lo, hi, v, options.thin_clearance_m);
+      }
+      if (!near || dropped[b]) continue;
+      const Eigen::Vector2d thin_axis(std::cos(thin.yaw), std::sin(thin.yaw));
+      if (std::abs(axis.dot(thin_axis)) >= cos_along) {
+        same_object = true;
+      } else {
+        across.push_back(b);
+      }
+    }
+    if (same_object) continue;
+    for (const std::size_t b : across) dropped[b] = 1;
     Blob blob = std::move(object.blob);
     blob.id = static_cast<int>(out.blobs.size());
     out.blobs.push_back(std::move(blob));
     ++out.thin_objects;
     ++out.ridge_objects;
   }
+  // The thin blobs that gave way: their points are no blob's, and the blobs after them move up.
+  if (std::find(dropped.begin(), dropped.end(), 1) == dropped.end()) return;
+  std::vector<int> renumber(out.blobs.size(), -1);
+  std::vector<Blob> kept;
+  kept.reserve(out.blobs.size());
+  for (std::size_t b = 0; b < out.blobs.size(); ++b) {
+    if (b < dropped.size() && dropped[b]) {
+      --out.thin_objects;
+      continue;
+    }
+    renumber[b] = static_cast<int>(kept.size());
+    kept.push_back(std::move(out.blobs[b]));
+    kept.back().id = renumber[b];
+  }
+  for (int& label : out.labels) {
+    if (label >= 0) label = renumber[static_cast<std::size_t>(label)];
+  }
+  out.blobs = std::move(kept);
 }
 
 }  // namespace stereo

@@ -103,9 +103,12 @@ struct SegmentationOptions {
   double thin_max_typical_height_m = 0.008;
 
   // Ridges (AddRidgeObjects): a triangulated ridge of the ambient images is a thin object when
-  // at least ridge_min_share of its points, and ridge_min_points, lie between the two heights,
-  // along one line (thin_line_band_m) over at least ridge_min_length_m, and none comes within
-  // thin_clearance_m of a blob's footprint (a highlight on a can, or a straw already found).
+  // at least ridge_min_share of its points from the first to the last between the two heights,
+  // and ridge_min_points, lie between them, along one line (thin_line_band_m) over at least
+  // ridge_min_length_m, and none comes within thin_clearance_m of a solid blob's footprint (a
+  // highlight on a can). A thin blob within thin_clearance_m of it and within 20 degrees of its
+  // direction is the same object, found already, and the ridge is dropped; one that runs across
+  // it is dropped instead.
   double ridge_min_height_m = 0.001;
   double ridge_max_height_m = 0.015;
   int ridge_min_points = 15;
@@ -171,8 +174,10 @@ Expected<Segmentation> SegmentObjects(std::span<const StripePolyline> polylines,
 
 // Thin objects from triangulated ridges of the ambient images (see ridge_* above), appended to
 // out.blobs and counted in out.thin_objects and out.ridge_objects; pieces of one ridge that lie
-// on one line within 3 cm of each other end to end are one object. `options` as given to
-// SegmentObjects (valid).
+// on one line within ridge_join_gap_m of each other end to end are one object. The thin pass's
+// blobs that a ridge object runs across are removed (their points labelled -1, the later blobs'
+// ids one less). `out` holds the thin pass's blobs last (as SegmentObjects leaves them);
+// `options` as given to SegmentObjects (valid).
 void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationOptions& options,
                      Segmentation& out);
 
