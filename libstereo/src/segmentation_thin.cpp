@@ -396,7 +396,9 @@ void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationO
   using segmentation_internal::NearFootprint;
   // The thin pass's blobs are the last ones; a ridge is kept clear of the others (the solid
   // blobs) here, and of the thin ones below, by its direction.
-  const std::size_t solid = out.blobs.size() - static_cast<std::size_t>(out.thin_objects);
+  const std::size_t solid =
+      out.blobs.size() -
+      std::min(out.blobs.size(), static_cast<std::size_t>(std::max(0, out.thin_objects)));
   const BlobClearance clearance(
       std::vector<Blob>(out.blobs.begin(), out.blobs.begin() + static_cast<std::ptrdiff_t>(solid)),
       options.thin_clearance_m);
