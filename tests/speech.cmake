@@ -2,11 +2,13 @@
 # Real pocketsphinx everywhere: the recordings of pocketsphinx-testdata and speech synthesised at
 # test time with flite and espeak-ng (Debian packages of scripts/setup.sh).
 set(HMI_POCKETSPHINX_TESTDATA /usr/share/pocketsphinx/test/data)
-# The rejection test synthesises and decodes about 1030 recordings (the tuning set and four
+# The rejection test synthesises and decodes about 1270 recordings (the tuning set and five
 # held-out sets), the competitor search's third decode on most of them, in two threads: 374 s
-# alone on two cores shared with another engineer's builds (one thread: about 530 s), so 900 s.
+# alone on two cores shared with another engineer's builds before the fifth set (one thread:
+# about 530 s), 981 s with the fifth set beside an ASan corpus run and another engineer's tests,
+# so 1500 s.
 hmi_add_test(test_speech_corpus SOURCES test_speech_corpus.cpp LIBS plan::speech plan::plan
-  TIMEOUT 900)
+  TIMEOUT 1500)
 hmi_add_test(test_speech_grammar SOURCES test_speech_grammar.cpp LIBS plan::speech plan::plan)
 hmi_add_test(test_speech_testdata SOURCES test_speech_testdata.cpp LIBS plan::speech plan::plan)
 target_compile_definitions(test_speech_testdata PRIVATE

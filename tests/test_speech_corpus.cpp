@@ -5,14 +5,18 @@
 // clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal, >= 80 % of
 // out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, is checked as floors at
 // what is measured and as the goal where it is met: with the fourth round's competitor search
-// (anti-words) it holds on the second, third and fourth held-out sets (95.0 % / 5.8 %, 88.3 % /
-// 8.3 %, 93.3 % / 5.0 %), the fourth written before the competitor was tried, and not on the
-// first (97.1 % of its out-of-grammar recordings flagged, but 13.3 % of its in-grammar ones).
+// (anti-words) it holds on the second, third, fourth and fifth held-out sets (95.0 % / 5.8 %,
+// 88.3 % / 8.3 %, 93.3 % / 5.0 %, 87.5 % / 7.5 %), the fourth written before the competitor was
+// tried and the fifth before the fifth round's options (not adopted), and not on the first
+// (97.1 % of its out-of-grammar recordings flagged, but 13.3 % of its in-grammar ones).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
@@ -222,8 +226,9 @@ double TunedThreshold(std::vector<double> in, std::vector<double> out) {
 // it on a fourth set written before it was tried (30 + 30, 24 near misses). Checked: the deciding
 // score alone on sets 1-3 as before (the words and scores are unchanged), the whole rule on the
 // tuning set and sets 1-4, floors about two sentences under what was measured, the goal itself
-// where it was met. The score's threshold is chosen on the original tuning half by the rule that
-// chose the shipped default and must agree with it.
+// where it was met; the fifth set (30 + 30, 24 near misses), written before the fifth round's
+// options were tried, likewise. The score's threshold is chosen on the original tuning half by
+// the rule that chose the shipped default and must agree with it.
 TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   namespace t = plan::testing;
   const std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
@@ -242,6 +247,8 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   const Judged out_third = Judge(*this, fresh_voices, t::OutOfGrammarThirdHeldOut());
   const Judged in_fourth = Judge(*this, fresh_voices, t::InGrammarFourthHeldOut());
   const Judged out_fourth = Judge(*this, fresh_voices, t::OutOfGrammarFourthHeldOut());
+  const Judged in_fifth = Judge(*this, fresh_voices, t::InGrammarFifthHeldOut());
+  const Judged out_fifth = Judge(*this, fresh_voices, t::OutOfGrammarFifthHeldOut());
   const double shipped = recogniser_->Options().rejection_margin;
   std::printf("rejection threshold: tuned here %.2f, shipped %.2f; anti-words %zu, penalty %.1f\n",
               tuned, shipped, recogniser_->Options().anti_words,
@@ -251,7 +258,8 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
                                       {"first held out", &in_held, &out_held},
                                       {"second held out", &in_fresh, &out_fresh},
                                       {"third held out", &in_third, &out_third},
-                                      {"fourth held out", &in_fourth, &out_fourth}}) {
+                                      {"fourth held out", &in_fourth, &out_fourth},
+                                      {"fifth held out", &in_fifth, &out_fifth}}) {
     std::printf("%-28s %10.1f%% / %8.1f%% %10.1f%% / %8.1f%%\n", name,
                 100 * FlaggedAt(in->margins, shipped), 100 * FlaggedAt(out->margins, shipped),
                 100 * in->Rejected(), 100 * out->Rejected());
@@ -268,7 +276,9 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
                                 {"in 3rd held", &in_third},
                                 {"out 3rd held", &out_third},
                                 {"in 4th held", &in_fourth},
-                                {"out 4th held", &out_fourth}}) {
+                                {"out 4th held", &out_fourth},
+                                {"in 5th held", &in_fifth},
+                                {"out 5th held", &out_fifth}}) {
     std::vector<double> v = j->margins;
     std::sort(v.begin(), v.end());
     std::printf("  %-14s", name);
@@ -279,10 +289,18 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   std::printf(
       "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
       "in-grammar ones; measured (whole rule) %.1f %% / %.1f %% (first set), %.1f %% / %.1f %% "
-      "(second), %.1f %% / %.1f %% (third), %.1f %% / %.1f %% (fourth)\n",
+      "(second), %.1f %% / %.1f %% (third), %.1f %% / %.1f %% (fourth), %.1f %% / %.1f %% "
+      "(fifth)\n",
       100 * out_held.Rejected(), 100 * in_held.Rejected(), 100 * out_fresh.Rejected(),
       100 * in_fresh.Rejected(), 100 * out_third.Rejected(), 100 * in_third.Rejected(),
-      100 * out_fourth.Rejected(), 100 * in_fourth.Rejected());
+      100 * out_fourth.Rejected(), 100 * in_fourth.Rejected(), 100 * out_fifth.Rejected(),
+      100 * in_fifth.Rejected());
+  std::printf(
+      "whole rule, recordings flagged (in / out of 105, 120): first %d / %d, second %d / "
+      "%d, third %d / %d, fourth %d / %d, fifth %d / %d; tuning half %d / %d of 50\n",
+      in_held.rejected, out_held.rejected, in_fresh.rejected, out_fresh.rejected, in_third.rejected,
+      out_third.rejected, in_fourth.rejected, out_fourth.rejected, in_fifth.rejected,
+      out_fifth.rejected, in_tuning.rejected, out_tuning.rejected);
   // The deciding score alone, as in the third round. First held-out set: 10 of 105 in-grammar
   // and 91 of 105 out-of-grammar recordings flagged (the goal holds): at most 12, at least 89.
   EXPECT_LE(FlaggedAt(in_held.margins, shipped), 0.12);
@@ -312,6 +330,116 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   EXPECT_GE(out_fourth.rejected, 110);
   EXPECT_LE(in_fourth.Rejected(), 0.10);
   EXPECT_GE(out_fourth.Rejected(), 0.80);
+  // Fifth, written before the fifth round's options were tried (not adopted): 9 of 120 and 105
+  // of 120 (met); the deciding score alone 5 and 50.
+  EXPECT_LE(in_fifth.rejected, 11);
+  EXPECT_GE(out_fifth.rejected, 103);
+  EXPECT_LE(in_fifth.Rejected(), 0.10);
+  EXPECT_GE(out_fifth.Rejected(), 0.80);
+}
+
+// The fifth round's tuning tool (docs/speech.md, Rejection, fifth round), not run by ctest:
+// `test_speech_corpus --gtest_also_run_disabled_tests --gtest_filter='*RejectionTuningGrid'`
+// with HMI_REJECTION_GRID="D,P,Q ..." decodes the tuning sentences (the original half and the
+// near-miss addition, the tuning voices) once for each competitor setting, D
+// anti_word_min_distance, P anti_word_penalty, Q anti_word_penalty_per_phone, and prints the
+// recordings flagged by the whole rule and by the anti-word alone; with HMI_GRID_ACCURACY=1 also
+// the accuracy corpus's clean flite and US espeak-ng voices (accepted and rejected). Only tuning
+// sentences and the accuracy corpus: the held-out sets are measured by the test above; with
+// HMI_GRID_FIFTH=1 the fifth held-out set (its four voices) in place of the tuning sentences,
+// which gave the fourth round's rule's figures on it once the fifth round's choices were fixed.
+TEST_F(SpeechCorpus, DISABLED_RejectionTuningGrid) {
+  namespace t = plan::testing;
+  const char* grid = std::getenv("HMI_REJECTION_GRID");
+  ASSERT_TRUE(grid) << "HMI_REJECTION_GRID is not set";
+  const bool accuracy = std::getenv("HMI_GRID_ACCURACY") != nullptr;
+  const bool fifth = std::getenv("HMI_GRID_FIFTH") != nullptr;
+  std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
+  if (fifth) {
+    tuning_voices.assign({{"flite", "slt"}, {"flite", "kal16"}});
+    tuning_voices.push_back({"espeak-ng", "en-us-nyc"});
+    tuning_voices.push_back({"flite", "rms"});
+  }
+  std::vector<std::string> in = t::InGrammarTuning(), out = t::OutOfGrammarTuning();
+  in.insert(in.end(), t::InGrammarNearMissTuning().begin(), t::InGrammarNearMissTuning().end());
+  out.insert(out.end(), t::OutOfGrammarNearMissTuning().begin(),
+             t::OutOfGrammarNearMissTuning().end());
+  if (fifth) in = t::InGrammarFifthHeldOut(), out = t::OutOfGrammarFifthHeldOut();
+  std::stringstream configs(grid);
+  for (std::string config; configs >> config;) {
+    plan::RecogniserOptions options = recogniser_->Options();
+    double distance = 1.0;
+    ASSERT_EQ(std::sscanf(config.c_str(), "%lf,%lf,%lf", &distance, &options.anti_word_penalty,
+                          &options.anti_word_penalty_per_phone),
+              3)
+        << config;
+    options.anti_word_min_distance = static_cast<std::size_t>(distance);
+    std::unique_ptr<plan::Recogniser> recognisers[2] = {t::BundledCommandRecogniser(options),
+                                                        t::BundledCommandRecogniser(options)};
+    ASSERT_TRUE(recognisers[0] && recognisers[1]);
+    // Per list and voice: rejected by the whole rule, by an anti-word, and what was flagged.
+    struct Count {
+      int n = 0, rule = 0, anti = 0, right = 0, accepted = 0;
+      std::vector<std::string> flagged;
+    };
+    auto count = [&](const std::vector<Voice>& voices, const std::vector<std::string>& sentences,
+                     const std::string& tag) {
+      std::vector<Count> counts(voices.size());
+      auto work = [&](std::size_t first) {
+        for (std::size_t k = first; k < voices.size(); k += 2) {
+          for (std::size_t i = 0; i < sentences.size(); ++i) {
+            const auto wav = folder_ / (tag + std::to_string(k) + "_" + std::to_string(i) + ".wav");
+            EXPECT_TRUE(t::Synthesise(voices[k], sentences[i], wav));
+            auto audio = plan::ReadSpeechWav(wav);
+            ASSERT_TRUE(audio) << audio.error().message;
+            const plan::Utterance u = recognisers[first]->Decode(
+                t::Condition(audio->samples, kClean, 1000u + unsigned(i)));
+            Count& c = counts[k];
+            ++c.n;
+            const bool right = u.best_guess == sentences[i];
+            c.right += right;
+            c.accepted += right && u.understood;
+            c.rule += !u.understood;
+            c.anti += u.anti_words_used.value_or(0) > 0;
+            if (!u.understood) {
+              c.flagged.push_back(voices[k].Label() + " " + sentences[i] + " -> " + u.best_guess +
+                                  " / " + (u.competitor_guess.empty() ? "-" : u.competitor_guess));
+            }
+          }
+        }
+      };
+      std::thread other(work, 1);
+      work(0);
+      other.join();
+      Count total;
+      for (const Count& c : counts) {
+        total.n += c.n, total.rule += c.rule, total.anti += c.anti;
+        total.right += c.right, total.accepted += c.accepted;
+        total.flagged.insert(total.flagged.end(), c.flagged.begin(), c.flagged.end());
+      }
+      return total;
+    };
+    const Count ci = count(tuning_voices, in, "in"), co = count(tuning_voices, out, "out");
+    std::printf(
+        "grid %s (anti-words %zu): %s in %d / %d flagged (anti-word %d), out %d / %d "
+        "(anti-word %d)\n",
+        config.c_str(), options.anti_words, fifth ? "fifth held-out set" : "tuning", ci.rule, ci.n,
+        ci.anti, co.rule, co.n, co.anti);
+    for (const std::string& f : ci.flagged) std::printf("    in flagged: %s\n", f.c_str());
+    for (const std::string& f : co.flagged) std::printf("    out flagged: %s\n", f.c_str());
+    if (accuracy) {
+      const Count fl = count(kFlite, t::CommandCorpus(), "fl");
+      const Count us =
+          count({{"espeak-ng", "en-us"}, {"espeak-ng", "en-us-nyc"}}, t::CommandCorpus(), "us");
+      std::printf(
+          "grid %s accuracy: flite %d / %d right, %d accepted, %d rejected; US %d / %d "
+          "right, %d accepted, %d rejected\n",
+          config.c_str(), fl.right, fl.n, fl.accepted, fl.rule, us.right, us.n, us.accepted,
+          us.rule);
+      for (const std::string& f : us.flagged) std::printf("    US rejected: %s\n", f.c_str());
+    }
+    std::fflush(stdout);
+  }
 }
 
 }  // namespace

@@ -74,13 +74,13 @@ fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& j
 
 // COMMANDS (a compiled command grammar, not yet given to a search) with ANTI_WORDS allowed
 // inside a command: from every state that has a word to say next a null transition leads to a
-// hub, left by any anti-word at LOGP to a second hub, from which null transitions lead to every
+// hub, left by anti-word k at LOGP[k] to a second hub, from which null transitions lead to every
 // state but the start. So an anti-word may stand in for any word of a command or come between
 // two, but not before its first word nor after a command with nothing left to say (where it took
 // the quiet around an 8 kHz recording). One shared hub: a hub per state made the search prune the
 // command path itself. A new graph: an FSG's states are fixed when it is made.
 fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>& anti_words,
-                           int32 logp) {
+                           const std::vector<int32>& logp) {
   const int n = fsg_model_n_state(commands);
   const int in = n, out = n + 1;  // the hubs
   fsg_model_t* fsg = fsg_model_init("competitors", commands->lmath, fsg_model_lw(commands), n + 2);
@@ -106,8 +106,8 @@ fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>
       says[static_cast<std::size_t>(i)] = 1;
     }
   }
-  for (const std::string& w : anti_words)
-    fsg_model_trans_add(fsg, in, out, logp, fsg_model_word_add(fsg, w.c_str()));
+  for (std::size_t k = 0; k < anti_words.size(); ++k)
+    fsg_model_trans_add(fsg, in, out, logp[k], fsg_model_word_add(fsg, anti_words[k].c_str()));
   for (int i = 0; i < n; ++i) {
     if (says[static_cast<std::size_t>(i)]) fsg_model_null_trans_add(fsg, i, in, 0);
     if (i != fsg_model_start_state(commands)) fsg_model_null_trans_add(fsg, out, i, 0);
@@ -120,20 +120,52 @@ fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>
   return fsg;
 }
 
+namespace {
+
+std::vector<std::string> Phones(const std::string& pronunciation) {
+  std::vector<std::string> p;
+  std::stringstream in(pronunciation);
+  for (std::string x; in >> x;) p.push_back(x);
+  return p;
+}
+
+// Phones to substitute, insert or delete to turn A into B (Levenshtein over phones).
+std::size_t PhoneDistance(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::size_t PhoneCount(ps_decoder_t* ps, const std::string& word) {
+  return Phones(LookUp(ps, word)).size();
+}
+
 std::vector<std::string> AntiWords(ps_decoder_t* ps, fsg_model_t* grammar, std::size_t count,
-                                   std::size_t min_phones) {
-  std::set<std::string> spoken;
+                                   std::size_t min_phones, std::size_t min_distance) {
+  std::vector<std::vector<std::string>> spoken;  // the grammar's pronunciations, variants included
   for (int w = 0; w < fsg_model_n_word(grammar); ++w)
-    spoken.insert(LookUp(ps, fsg_model_word_str(grammar, w)));
+    spoken.push_back(Phones(LookUp(ps, fsg_model_word_str(grammar, w))));
   std::vector<std::string> out;
   for (const std::string& word : FrequentEnglishWords()) {
     if (out.size() >= count) break;
     if (fsg_model_word_id(grammar, word.c_str()) >= 0) continue;
-    const std::string phones = LookUp(ps, word);
-    std::stringstream in(phones);
-    std::size_t n = 0;
-    for (std::string x; in >> x;) ++n;
-    if (n >= min_phones && !spoken.count(phones)) out.push_back(word);
+    const std::vector<std::string> phones = Phones(LookUp(ps, word));
+    if (phones.size() < min_phones) continue;
+    const bool near = std::any_of(spoken.begin(), spoken.end(), [&](const auto& g) {
+      return PhoneDistance(phones, g) < std::max<std::size_t>(min_distance, 1);
+    });
+    if (!near) out.push_back(word);
   }
   return out;
 }

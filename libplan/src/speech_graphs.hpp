@@ -31,14 +31,19 @@ std::string LookUp(ps_decoder_t* ps, const std::string& word);
 // alternative of WORD. Null when the grammar does not compile.
 fsg_model_t* CompileWithNonRhoticVariants(ps_decoder_t* ps, const std::string& jsgf, bool variants);
 
-// COMMANDS with ANTI_WORDS allowed inside a command at LOGP each (see the definition); a new
-// graph, which the caller frees.
+// COMMANDS with ANTI_WORDS allowed inside a command, anti-word k at LOGP[k] (see the
+// definition); a new graph, which the caller frees.
 fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>& anti_words,
-                           int32 logp);
+                           const std::vector<int32>& logp);
 
 // The first COUNT words of FrequentEnglishWords() that the dictionary pronounces with at least
-// MIN_PHONES phones, other than GRAMMAR's words and words pronounced like one of them.
+// MIN_PHONES phones, other than GRAMMAR's words and words whose first pronunciation is fewer
+// than MIN_DISTANCE phones (substituted, inserted or deleted; at least 1) from a pronunciation
+// of one of them (1: not pronounced like one; 2: not within one phone of one).
 std::vector<std::string> AntiWords(ps_decoder_t* ps, fsg_model_t* grammar, std::size_t count,
-                                   std::size_t min_phones);
+                                   std::size_t min_phones, std::size_t min_distance);
+
+// The dictionary's pronunciation of WORD in phones (none where it has none).
+std::size_t PhoneCount(ps_decoder_t* ps, const std::string& word);
 
 }  // namespace plan::speech_graphs

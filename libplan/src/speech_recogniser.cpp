@@ -35,6 +35,7 @@ using speech_graphs::BaseWord;
 using speech_graphs::CompileWithNonRhoticVariants;
 using speech_graphs::IsFiller;
 using speech_graphs::LookUp;
+using speech_graphs::PhoneCount;
 using speech_graphs::WithAntiWords;
 
 constexpr double kFramesPerSecond = 100.0;  // -frate 100
@@ -100,6 +101,8 @@ stereo::Expected<void> RecogniserOptions::Check() const {
     return stereo::Unexpected("speech: decision_word_weight must be >= 0");
   if (!(anti_word_penalty >= 0.0))
     return stereo::Unexpected("speech: anti_word_penalty must be >= 0");
+  if (!std::isfinite(anti_word_penalty_per_phone))
+    return stereo::Unexpected("speech: anti_word_penalty_per_phone must be finite");
   if (!(word_insertion_penalty > 0.0 && word_insertion_penalty <= 1.0)) {
     return stereo::Unexpected("speech: word_insertion_penalty must be in (0, 1]");
   }
@@ -247,10 +250,17 @@ stereo::Expected<void> Recogniser::SetGrammar(const CommandGrammar& grammar) {
                                                     options_.non_rhotic_variants);
     if (!fsg) return stereo::Unexpected("pocketsphinx could not load the command grammar");
     const std::vector<std::string> anti =
-        AntiWords(decoders_->grammar, fsg, options_.anti_words, options_.anti_word_min_phones);
-    fsg_model_t* competitors = WithAntiWords(
-        fsg, anti,
-        logmath_ln_to_log(ps_get_logmath(decoders_->grammar), -options_.anti_word_penalty));
+        AntiWords(decoders_->grammar, fsg, options_.anti_words, options_.anti_word_min_phones,
+                  options_.anti_word_min_distance);
+    std::vector<int32> logp;
+    for (const std::string& word : anti) {
+      const double extra =
+          double(PhoneCount(decoders_->grammar, word)) - double(options_.anti_word_min_phones);
+      const double penalty =
+          std::max(0.0, options_.anti_word_penalty + options_.anti_word_penalty_per_phone * extra);
+      logp.push_back(logmath_ln_to_log(ps_get_logmath(decoders_->grammar), -penalty));
+    }
+    fsg_model_t* competitors = WithAntiWords(fsg, anti, logp);
     fsg_model_free(fsg);
     const bool set = ps_set_fsg(decoders_->grammar, "competitors", competitors) >= 0;
     fsg_model_free(competitors);

@@ -92,6 +92,17 @@ struct RecogniserOptions {
   std::size_t anti_words = 300;
   std::size_t anti_word_min_phones = 3;
   double anti_word_penalty = 70.0;
+  // Tried in the fifth round and not adopted (docs/speech.md; the defaults are the fourth
+  // round's rule): leave out anti-words whose pronunciation is fewer than anti_word_min_distance
+  // phones (substituted, inserted or deleted) from one of the grammar's pronunciations, variants
+  // included (1: only those pronounced like one; 2: also those within one phone, "top" for
+  // "stop", "cut" for "cup"), and add anti_word_penalty_per_phone for each phone an anti-word
+  // has over anti_word_min_phones (the total at least 0). On the 110 + 110 tuning recordings
+  // distance 2 flagged one more out-of-grammar recording and distance 2 with -5 per phone two
+  // more (the same in-grammar ones), but on held-out sets 1-4 the latter flagged 0-2 more
+  // in-grammar and 0-3 fewer out-of-grammar recordings, better on none.
+  std::size_t anti_word_min_distance = 1;
+  double anti_word_penalty_per_phone = 0.0;
   bool phone_loop = true;  // false: no rejection (confidence 1 for any answer)
   // Decoder settings, chosen by a small sweep on the synthetic command corpus (docs/speech.md):
   // pocketsphinx's -wip (default 0.65; lower inserts fewer short words such as "can", "to me")
