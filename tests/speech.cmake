@@ -4,9 +4,9 @@
 set(HMI_POCKETSPHINX_TESTDATA /usr/share/pocketsphinx/test/data)
 # The rejection test synthesises and decodes about 1270 recordings (the tuning set and five
 # held-out sets), the competitor search's third decode on most of them, in two threads: 374 s
-# alone on two cores shared with another engineer's builds before the fifth set (one thread:
-# about 530 s), 981 s with the fifth set beside an ASan corpus run and another engineer's tests,
-# so 1500 s.
+# on a busy 2-core machine before the fifth set (one thread: about 530 s), 981 s with the fifth
+# set on a 2-core machine also running an ASan build of the corpus tests and other suites, so
+# 1500 s.
 hmi_add_test(test_speech_corpus SOURCES test_speech_corpus.cpp LIBS plan::speech plan::plan
   TIMEOUT 1500)
 hmi_add_test(test_speech_grammar SOURCES test_speech_grammar.cpp LIBS plan::speech plan::plan)
