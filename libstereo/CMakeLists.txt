@@ -19,6 +19,7 @@ hmi_library(stereo
   src/scene.cpp
   src/scene_folder.cpp
   src/segmentation.cpp
+  src/segmentation_ridges.cpp
   src/segmentation_thin.cpp
   src/stripe_scan.cpp
   src/stripes.cpp

@@ -1,9 +1,12 @@
-// The pieces of 3D segmentation (stereo/segmentation.hpp) shared by its two passes: Euclidean
-// clustering, a blob from its points, and the thin-object pass (segmentation_thin.cpp).
+// The pieces of 3D segmentation (stereo/segmentation.hpp) shared by its passes: Euclidean
+// clustering, a blob from its points, the thin-object pass (segmentation_thin.cpp) and what it
+// shares with the ridge passes (segmentation_ridges.cpp).
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "stereo/segmentation.hpp"
@@ -49,5 +52,42 @@ CountInBandFunction SelectCountInBand();
 // out.thin_objects.
 void FindThinObjects(std::span<const StripePolyline> polylines, const SegmentationOptions& options,
                      Segmentation& out);
+
+// Shared by the thin pass and the ridge passes (segmentation_thin.cpp, segmentation_ridges.cpp).
+
+// Whether a point comes within r (in the plane) of a blob's footprint: its convex hull grown by
+// r. `lo` and `hi`: the corners of the hull's box.
+bool NearFootprint(const Blob& blob, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                   const Eigen::Vector2d& q, double r);
+
+// A thin object's blob from its members (indices into `points`): the centroid is the middle of
+// its least-squares line's span, the yaw that line's direction, size.x() its length and size.y()
+// its width (see segmentation_thin.cpp).
+Blob ThinBlob(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& members, int id,
+              double table_z);
+
+// Whether a point comes within r (in the plane) of any of the blobs' footprints.
+class BlobClearance {
+ public:
+  BlobClearance(const std::vector<Blob>& blobs, double r) : blobs_(blobs), r_(r) {
+    for (const Blob& blob : blobs_) {
+      Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Vector2d hi = -lo;
+      for (const Eigen::Vector2d& v : blob.footprint_hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      boxes_.emplace_back(lo, hi);
+    }
+  }
+  bool Near(const Eigen::Vector3d& p) const {
+    for (std::size_t b = 0; b < boxes_.size(); ++b) {
+      if (NearFootprint(blobs_[b], boxes_[b].first, boxes_[b].second, p.head<2>(), r_)) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::vector<Blob> blobs_;  // a copy: the caller appends to its own
+  double r_;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // each hull's corners
+};
 
 }  // namespace stereo::segmentation_internal
