@@ -11,6 +11,17 @@
 #include "plan/speech_recogniser.hpp"
 
 namespace plan::speech_graphs {
+namespace {
+
+// "DH EH R" -> {"DH", "EH", "R"}.
+std::vector<std::string> Phones(const std::string& pronunciation) {
+  std::vector<std::string> p;
+  std::stringstream in(pronunciation);
+  for (std::string x; in >> x;) p.push_back(x);
+  return p;
+}
+
+}  // namespace
 
 bool IsFiller(const std::string& word) {
   return word.empty() || word[0] == '<' || word[0] == '[' || word == "(NULL)";
@@ -24,9 +35,7 @@ std::string BaseWord(const std::string& word) {
 std::string NonRhoticPronunciation(const std::string& phones) {
   static const std::set<std::string> kVowels = {"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER",
                                                 "EY", "IH", "IY", "OW", "OY", "UH", "UW"};
-  std::vector<std::string> p;
-  std::stringstream in(phones);
-  for (std::string x; in >> x;) p.push_back(x);
+  std::vector<std::string> p = Phones(phones);
   if (p.size() < 2 || p.back() != "R" || !kVowels.count(p[p.size() - 2])) return {};
   p.back() = "AH";
   std::string out;
@@ -121,13 +130,6 @@ fsg_model_t* WithAntiWords(fsg_model_t* commands, const std::vector<std::string>
 }
 
 namespace {
-
-std::vector<std::string> Phones(const std::string& pronunciation) {
-  std::vector<std::string> p;
-  std::stringstream in(pronunciation);
-  for (std::string x; in >> x;) p.push_back(x);
-  return p;
-}
 
 // Phones to substitute, insert or delete to turn A into B (Levenshtein over phones).
 std::size_t PhoneDistance(const std::vector<std::string>& a, const std::vector<std::string>& b) {

@@ -77,12 +77,13 @@ class BlobClearance {
       boxes_.emplace_back(lo, hi);
     }
   }
-  bool Near(const Eigen::Vector3d& p) const {
+  bool Near(const Eigen::Vector2d& q) const {
     for (std::size_t b = 0; b < boxes_.size(); ++b) {
-      if (NearFootprint(blobs_[b], boxes_[b].first, boxes_[b].second, p.head<2>(), r_)) return true;
+      if (NearFootprint(blobs_[b], boxes_[b].first, boxes_[b].second, q, r_)) return true;
     }
     return false;
   }
+  bool Near(const Eigen::Vector3d& p) const { return Near(Eigen::Vector2d(p.head<2>())); }
 
  private:
   std::vector<Blob> blobs_;  // a copy: the caller appends to its own

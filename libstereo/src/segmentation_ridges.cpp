@@ -83,7 +83,6 @@ void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationO
   using segmentation_internal::BlobClearance;
   using segmentation_internal::JoinLinePieces;
   using segmentation_internal::LineObject;
-  using segmentation_internal::NearFootprint;
   // The thin pass's blobs are the last ones; a ridge is kept clear of the others (the solid
   // blobs) here, and of the thin ones below, by its direction.
   const std::size_t solid =
@@ -132,19 +131,16 @@ void AddRidgeObjects(std::span<const StripePolyline> ridges, const SegmentationO
   for (LineObject& object : JoinLinePieces(points, std::move(pieces), options)) {
     if (object.blob.size.x() < options.ridge_min_length_m) continue;
     const Blob& line = object.blob;
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d hi = -lo;
-    for (const Eigen::Vector2d& v : line.footprint_hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const BlobClearance near_line({line}, options.thin_clearance_m);
     const Eigen::Vector2d axis(std::cos(line.yaw), std::sin(line.yaw));
     bool same_object = false;
     std::vector<std::size_t> across;
     for (std::size_t b = solid; b < dropped.size(); ++b) {
+      if (dropped[b]) continue;
       const Blob& thin = out.blobs[b];
-      bool near = NearFootprint(line, lo, hi, thin.centroid.head<2>(), options.thin_clearance_m);
-      for (const Eigen::Vector2d& v : thin.footprint_hull) {
-        near = near || NearFootprint(line, lo, hi, v, options.thin_clearance_m);
-      }
-      if (!near || dropped[b]) continue;
+      bool near = near_line.Near(thin.centroid);
+      for (const Eigen::Vector2d& v : thin.footprint_hull) near = near || near_line.Near(v);
+      if (!near) continue;
       const Eigen::Vector2d thin_axis(std::cos(thin.yaw), std::sin(thin.yaw));
       if (std::abs(axis.dot(thin_axis)) >= cos_along) {
         same_object = true;
