@@ -227,7 +227,6 @@ inline const std::vector<std::string>& InGrammarHeldOut() {
   };
   return kSet;
 }
-
 // A second held-out set, written 2026-12-13 before anything was measured on it, after the first
 // held-out set above had been looked at many times: 30 + 30 new sentences, spoken by the first
 // held-out set's voices and flite rms, which no rejection set used before. Out of grammar: near
@@ -302,7 +301,6 @@ inline const std::vector<std::string>& OutOfGrammarFreshHeldOut() {
   };
   return kSet;
 }
-
 // A third held-out set, written 2026-12-13 before anything was measured on it, after the second
 // had been measured once (docs/speech.md, third round): 30 + 30 new sentences for the same four
 // voices; out of grammar: 20 near misses (a command with a word or two the grammar lacks), which
@@ -377,7 +375,6 @@ inline const std::vector<std::string>& OutOfGrammarThirdHeldOut() {
   };
   return kSet;
 }
-
 // A fourth held-out set, written 2026-12-13 (fourth round) before anything was measured on it and
 // before any rule of that round was tried, after the first three had been seen: 30 + 30 new
 // sentences for the second and third sets' four voices; out of grammar: 24 near misses (a command
@@ -452,12 +449,10 @@ inline const std::vector<std::string>& OutOfGrammarFourthHeldOut() {
   };
   return kSet;
 }
-
 // A fifth held-out set, written 2026-12-13 (fifth round) before anything was measured on it and
 // before any rule of that round was tried, after the first four had been seen: 30 + 30 new
-// sentences for the second to fourth sets' four voices; out of grammar: 24 near misses (a
-// command with one word the grammar lacks) and 6 questions and chatter, with words no other set
-// uses.
+// sentences for the second to fourth sets' four voices; out of grammar: 24 near misses (a command
+// with one word the grammar lacks) and 6 questions and chatter, with words no other set uses.
 inline const std::vector<std::string>& InGrammarFifthHeldOut() {
   static const std::vector<std::string> kSet = {
       "put the straw next to the can",
@@ -528,5 +523,77 @@ inline const std::vector<std::string>& OutOfGrammarFifthHeldOut() {
   };
   return kSet;
 }
-
+// A sixth held-out set, written 2026-12-13 before anything of the sixth round was tried or
+// measured: 30 + 30 new sentences for the second to fifth sets' four voices; out of grammar: 24
+// near misses (one word the grammar lacks) and 6 questions and chatter, words no other set uses.
+inline const std::vector<std::string>& InGrammarSixthHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "put the book onto the plate",
+      "put this next to the bottle",
+      "move the can next to the box",
+      "move that onto the book",
+      "bring the bottle next to my cup",
+      "bring this into the box",
+      "carry the straw onto the book",
+      "carry that here",
+      "place my cup on the box",
+      "place the can onto the plate",
+      "set the bottle here",
+      "set the straw into my cup",
+      "pick up the spoon",
+      "pick this bottle up",
+      "pick up that can",
+      "take this plate",
+      "take the bottle",
+      "lift this box",
+      "grasp the plate",
+      "give me the box",
+      "give this to me",
+      "hand me the straw",
+      "hand the can to me",
+      "pour this bottle into my cup",
+      "pour the can into this cup",
+      "this is a book",
+      "that is a spoon",
+      "this is a brush",
+      "a sponge is a plate",
+      "a wallet is a box",
+  };
+  return kSet;
+}
+inline const std::vector<std::string>& OutOfGrammarSixthHeldOut() {
+  static const std::vector<std::string> kSet = {
+      "pick up the ribbon",
+      "put the spoon in the freezer",
+      "hand me the pliers",
+      "give me the butter",
+      "take the parcel",
+      "move the plate onto the bench",
+      "bring the cup nearer",
+      "put the box underneath the book",
+      "lift the barrel",
+      "carry the bottle across",
+      "place the spoon atop the box",
+      "set the book onto the carpet",
+      "pour the cream into my cup",
+      "grasp the lever",
+      "give me the ketchup",
+      "pick up the mitten",
+      "hand me my belt",
+      "take the vitamins",
+      "move the can sideways",
+      "bring the spoon afterwards",
+      "put the bottle beyond the box",
+      "rinse the plate",
+      "stir the cup",
+      "flip the box",
+      "how was your weekend",
+      "the radiator is cold",
+      "email the plumber",
+      "my knees ache",
+      "what is the score",
+      "cheers mate",
+  };
+  return kSet;
+}
 }  // namespace plan::testing
