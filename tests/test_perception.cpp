@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "stereo/perception.hpp"
@@ -157,6 +159,52 @@ TEST(Perception, TheDrinkingSamplesStrawIsOneBlob) {
   const stereo::BlobScore score = stereo::ScoreBlobs(p->segmentation.blobs, *truth);
   EXPECT_EQ(score.whole, 2);
   EXPECT_EQ(score.spurious, 0);
+}
+
+// The scene's failures name each object not whole (how, and its class) and each spurious blob.
+TEST(Perception, BlobScoreNamesTheFailures) {
+  stereo::SceneTruth truth;
+  auto object = [](int id, const char* name, double x, double y) {
+    stereo::TruthObject o;
+    o.id = id;
+    o.class_name = name;
+    o.center = {x, y, 0.02};
+    o.size = {0.06, 0.06, 0.04};
+    return o;
+  };
+  // A and B side by side, C on its own, D split in two, E whole.
+  truth.objects = {object(1, "box", 0.50, 0.00), object(2, "box", 0.56, 0.00),
+                   object(3, "straw", 0.80, 0.20), object(4, "ball", 0.30, -0.20),
+                   object(5, "cup", 0.60, -0.30)};
+  auto blob = [](int id, double x, double y, double half) {
+    stereo::Blob b;
+    b.id = id;
+    b.centroid = {x, y, 0.02};
+    b.footprint_hull = {
+        {x - half, y - half}, {x + half, y - half}, {x + half, y + half}, {x - half, y + half}};
+    return b;
+  };
+  const std::vector<stereo::Blob> blobs = {blob(0, 0.51, 0.0, 0.06), blob(1, 0.29, -0.2, 0.01),
+                                           blob(2, 0.31, -0.2, 0.01), blob(3, 0.6, -0.3, 0.02),
+                                           blob(4, 0.0, 0.5, 0.01)};
+  const stereo::BlobScore score = stereo::ScoreBlobs(blobs, truth);
+  EXPECT_EQ(score.whole, 1);
+  ASSERT_EQ(score.failures.size(), 5u);
+  // The merged blob belongs to A (its centroid is in A's footprint and nearer A); B has none.
+  const std::vector<std::pair<std::string, int>> expected = {
+      {"merged", 0}, {"missed", 1}, {"missed", 2}, {"split", 3}, {"spurious", -1}};
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(score.failures[k].kind, expected[k].first) << k;
+    EXPECT_EQ(score.failures[k].object, expected[k].second) << k;
+  }
+  EXPECT_EQ(score.failures[2].class_name, "straw");
+  EXPECT_EQ(score.failures[3].blobs, 2);
+  EXPECT_EQ(score.failures[4].blobs, 4);  // the spurious blob's id
+  EXPECT_NEAR(score.failures[4].xy.y(), 0.5, 1e-12);
+  // Summed over scenes, the failures are kept in scene order.
+  stereo::BlobScore sum = score;
+  sum += score;
+  EXPECT_EQ(sum.failures.size(), 10u);
 }
 
 }  // namespace

@@ -65,6 +65,7 @@ BlobScore& BlobScore::operator+=(const BlobScore& other) {
     to.objects += c.objects, to.whole += c.whole, to.missed += c.missed, to.split += c.split;
     to.merged += c.merged;
   }
+  failures.insert(failures.end(), other.failures.begin(), other.failures.end());
   return *this;
 }
 
@@ -102,6 +103,7 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
   const std::size_t n = truth.objects.size();
   score.objects = static_cast<int>(n);
   std::vector<std::vector<int>> on(n);
+  std::vector<int> spurious;
   for (std::size_t b = 0; b < blobs.size(); ++b) {
     int owner = -1;
     double nearest = 1e300;
@@ -112,6 +114,7 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     }
     if (owner < 0) {
       ++score.spurious;
+      spurious.push_back(static_cast<int>(b));
     } else {
       on[owner].push_back(static_cast<int>(b));
     }
@@ -120,12 +123,18 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     const TruthObject& object = truth.objects[o];
     ClassBlobScore& of_class = score.by_class[object.class_name];
     ++of_class.objects;
+    auto fail = [&](const char* kind) {
+      score.failures.push_back({kind, static_cast<int>(o), object.class_name,
+                                static_cast<int>(on[o].size()), object.center.head<2>()});
+    };
     if (on[o].empty()) {
       ++score.missed, ++of_class.missed;
+      fail("missed");
       continue;
     }
     if (on[o].size() > 1) {
       ++score.split, ++of_class.split;
+      fail("split");
       continue;
     }
     const Blob& blob = blobs[on[o].front()];
@@ -137,6 +146,7 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     }
     if (merged) {
       ++score.merged, ++of_class.merged;
+      fail("merged");
       continue;
     }
     ++score.whole, ++of_class.whole;
@@ -145,6 +155,9 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     if (object.class_name == "box" || object.class_name == "book") {
       score.yaw_error_deg.push_back(YawErrorDeg(blob.yaw, object.yaw));
     }
+  }
+  for (const int b : spurious) {
+    score.failures.push_back({"spurious", -1, "", blobs[b].id, blobs[b].centroid.head<2>()});
   }
   score.scenes_whole = score.whole == score.objects && score.spurious == 0 ? 1 : 0;
   return score;

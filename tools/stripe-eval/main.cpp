@@ -37,6 +37,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using stripe_eval::BlobsFromJson;
 using stripe_eval::BlobsJson;
+using stripe_eval::FailuresJson;
 using stripe_eval::PrintSummary;
 using tools::PerceptionFlags;
 
@@ -504,7 +505,8 @@ int main(int argc, char** argv) {
                         {"spurious", sc.blobs.spurious},
                         {"scenes_whole", sc.blobs.scenes_whole},
                         {"centroid_error_m_median", stereo::Median(sc.blobs.centroid_error_m)},
-                        {"yaw_error_deg_median", stereo::Median(sc.blobs.yaw_error_deg)}};
+                        {"yaw_error_deg_median", stereo::Median(sc.blobs.yaw_error_deg)},
+                        {"failures", FailuresJson(sc.blobs)}};
         }
         rows.push_back(r);
       }

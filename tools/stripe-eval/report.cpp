@@ -41,6 +41,16 @@ json BlobsJson(const stereo::BlobScore& b) {
           {"by_class", ByClassJson(b)}};
 }
 
+json FailuresJson(const stereo::BlobScore& b) {
+  json failures = json::array();
+  for (const stereo::BlobFailure& f : b.failures) {
+    json one = {{"kind", f.kind}, {"blobs", f.blobs}, {"xy_m", {f.xy.x(), f.xy.y()}}};
+    if (f.object >= 0) one["object"] = f.object, one["class"] = f.class_name;
+    failures.push_back(std::move(one));
+  }
+  return failures;
+}
+
 stereo::BlobScore BlobsFromJson(const json& b) {
   stereo::BlobScore t;
   t.objects = b.at("objects").get<int>();
@@ -80,6 +90,21 @@ void PrintScenesNotWhole(const json& out, std::size_t c) {
   for (std::size_t k = 0; k < names.size() && k < 20; ++k) std::printf(" %s", names[k].c_str());
   if (names.size() > 20) std::printf(" and %zu more", names.size() - 20);
   std::printf("\n");
+}
+
+// The objects not whole, by class and how: "straw 3 missed, 1 split; box 2 merged".
+void PrintNotWholeByClass(const json& by_class) {
+  std::string text;
+  for (const auto& [name, c] : by_class.items()) {
+    std::string kinds;
+    for (const char* kind : {"missed", "split", "merged"}) {
+      const int count = c.value(kind, 0);
+      if (count == 0) continue;
+      kinds += (kinds.empty() ? "" : ", ") + std::to_string(count) + " " + kind;
+    }
+    if (!kinds.empty()) text += (text.empty() ? "" : "; ") + name + " " + kinds;
+  }
+  if (!text.empty()) std::printf("\n           not whole: %s", text.c_str());
 }
 
 }  // namespace
@@ -127,6 +152,7 @@ void PrintSummary(const json& out) {
         for (const auto& [name, c] : b["by_class"].items()) {
           std::printf(" %s %d/%d", name.c_str(), c["whole"].get<int>(), c["objects"].get<int>());
         }
+        PrintNotWholeByClass(b["by_class"]);
       }
     }
     if (r.contains("timing_ms_median")) {

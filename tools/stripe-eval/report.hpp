@@ -12,6 +12,12 @@ namespace stripe_eval {
 // whole, missed, split and merged.
 nlohmann::json BlobsJson(const stereo::BlobScore& b);
 
+// A scene's objects not found whole and its spurious blobs (per_scene's "failures"): for each,
+// its `kind` (missed, split, merged, spurious), `blobs` (on the object; a spurious blob's id),
+// `xy_m` (the object's centre or the blob's centroid, world XY) and, for an object, its index in
+// truth.json's objects (`object`) and `class`.
+nlohmann::json FailuresJson(const stereo::BlobScore& b);
+
 // The counts of BlobsJson's object (the errors are not in it: `merge` reads them from "sums").
 stereo::BlobScore BlobsFromJson(const nlohmann::json& b);
 

@@ -16,6 +16,7 @@
 // quarter turn (a rectangle's axes are interchangeable). World frame, metres and degrees.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <memory>
 #include <string>
@@ -36,6 +37,15 @@ struct ClassBlobScore {
   int merged = 0;
 };
 
+// One object not found whole, or one spurious blob, of a scene: what a person looks at first.
+struct BlobFailure {
+  std::string kind;        // "missed", "split", "merged" or "spurious"
+  int object = -1;         // its index in truth.objects (-1 for a spurious blob)
+  std::string class_name;  // the object's class ("" for a spurious blob)
+  int blobs = 0;           // blobs on the object (split: 2 or more), or the spurious blob's id
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // the object's centre, or the blob's centroid
+};
+
 struct BlobScore {
   int objects = 0;
   int whole = 0;
@@ -49,6 +59,7 @@ struct BlobScore {
   std::vector<double> height_error_m;
   std::vector<double> yaw_error_deg;  // boxes and books
   std::map<std::string, ClassBlobScore> by_class;
+  std::vector<BlobFailure> failures;  // in object order, then the spurious blobs
   BlobScore& operator+=(const BlobScore& other);
 };
 
