@@ -176,6 +176,14 @@ TEST(Perception, BlobScoreNamesTheFailures) {
   truth.objects = {object(1, "box", 0.50, 0.00), object(2, "box", 0.56, 0.00),
                    object(3, "straw", 0.80, 0.20), object(4, "ball", 0.30, -0.20),
                    object(5, "cup", 0.60, -0.30)};
+  // C is seen in both images on rows 12 to 19 of one stripe; a pair with one side on the table
+  // (object 0) is not C's.
+  auto segment = [](int id, int object_id, int y_first, int rows) {
+    return stereo::TruthSegment{id, 0, object_id, y_first, std::vector<double>(rows, 100.0)};
+  };
+  truth.segments_left = {segment(1, 3, 10, 10), segment(3, 0, 10, 10)};
+  truth.segments_right = {segment(2, 3, 12, 14), segment(4, 3, 10, 10)};
+  truth.pairs = {{1, 2}, {3, 4}};
   auto blob = [](int id, double x, double y, double half) {
     stereo::Blob b;
     b.id = id;
@@ -198,6 +206,9 @@ TEST(Perception, BlobScoreNamesTheFailures) {
     EXPECT_EQ(score.failures[k].object, expected[k].second) << k;
   }
   EXPECT_EQ(score.failures[2].class_name, "straw");
+  EXPECT_EQ(score.failures[2].truth_pairs, 1);
+  EXPECT_EQ(score.failures[2].truth_rows, 8);
+  EXPECT_EQ(score.failures[1].truth_pairs, 0);
   EXPECT_EQ(score.failures[3].blobs, 2);
   EXPECT_EQ(score.failures[4].blobs, 4);  // the spurious blob's id
   EXPECT_NEAR(score.failures[4].xy.y(), 0.5, 1e-12);

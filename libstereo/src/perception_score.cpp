@@ -96,6 +96,31 @@ double Median(std::vector<double> values) {
   return *mid;
 }
 
+namespace {
+
+// The truth pairs of the object with this id (both sides on it), and their rows both sides cover.
+void SeenInBoth(const SceneTruth& truth, int object_id, int& pairs, int& rows) {
+  std::unordered_map<int, const TruthSegment*> by_id;
+  for (const auto* side : {&truth.segments_left, &truth.segments_right}) {
+    for (const TruthSegment& t : *side) by_id.emplace(t.id, &t);
+  }
+  pairs = rows = 0;
+  for (const TruthPair& p : truth.pairs) {
+    const auto l = by_id.find(p.left), r = by_id.find(p.right);
+    if (l == by_id.end() || r == by_id.end()) continue;
+    const TruthSegment &a = *l->second, &b = *r->second;
+    if (a.object != object_id || b.object != object_id) continue;
+    ++pairs;
+    const int first = std::max(a.y_first, b.y_first);
+    const int last = std::min(a.y_first + static_cast<int>(a.x.size()),
+                              b.y_first + static_cast<int>(b.x.size())) -
+                     1;
+    rows += std::max(0, last - first + 1);
+  }
+}
+
+}  // namespace
+
 BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
                      double footprint_margin_m) {
   BlobScore score;
@@ -124,8 +149,10 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     ClassBlobScore& of_class = score.by_class[object.class_name];
     ++of_class.objects;
     auto fail = [&](const char* kind) {
-      score.failures.push_back({kind, static_cast<int>(o), object.class_name,
-                                static_cast<int>(on[o].size()), object.center.head<2>()});
+      BlobFailure f{kind, static_cast<int>(o), object.class_name, static_cast<int>(on[o].size()),
+                    object.center.head<2>()};
+      SeenInBoth(truth, object.id, f.truth_pairs, f.truth_rows);
+      score.failures.push_back(std::move(f));
     };
     if (on[o].empty()) {
       ++score.missed, ++of_class.missed;

@@ -45,7 +45,10 @@ json FailuresJson(const stereo::BlobScore& b) {
   json failures = json::array();
   for (const stereo::BlobFailure& f : b.failures) {
     json one = {{"kind", f.kind}, {"blobs", f.blobs}, {"xy_m", {f.xy.x(), f.xy.y()}}};
-    if (f.object >= 0) one["object"] = f.object, one["class"] = f.class_name;
+    if (f.object >= 0) {
+      one["object"] = f.object, one["class"] = f.class_name;
+      one["truth_pairs"] = f.truth_pairs, one["truth_rows"] = f.truth_rows;
+    }
     failures.push_back(std::move(one));
   }
   return failures;

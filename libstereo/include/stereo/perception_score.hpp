@@ -44,6 +44,12 @@ struct BlobFailure {
   std::string class_name;  // the object's class ("" for a spurious blob)
   int blobs = 0;           // blobs on the object (split: 2 or more), or the spurious blob's id
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // the object's centre, or the blob's centroid
+  // How much of the object the stripes show in both images (truth.json): its stripe pairs, and
+  // their rows that both sides cover. An object hidden behind another, or crossed by one stripe
+  // for a few rows, is beyond any matcher (a blob needs segmentation's min_points or, wide,
+  // min_points_wide points, from min_polylines stripes).
+  int truth_pairs = 0;
+  int truth_rows = 0;
 };
 
 struct BlobScore {
