@@ -249,6 +249,8 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   const Judged out_fourth = Judge(*this, fresh_voices, t::OutOfGrammarFourthHeldOut());
   const Judged in_fifth = Judge(*this, fresh_voices, t::InGrammarFifthHeldOut());
   const Judged out_fifth = Judge(*this, fresh_voices, t::OutOfGrammarFifthHeldOut());
+  const Judged in_sixth = Judge(*this, fresh_voices, t::InGrammarSixthHeldOut());
+  const Judged out_sixth = Judge(*this, fresh_voices, t::OutOfGrammarSixthHeldOut());
   const double shipped = recogniser_->Options().rejection_margin;
   std::printf("rejection threshold: tuned here %.2f, shipped %.2f; anti-words %zu, penalty %.1f\n",
               tuned, shipped, recogniser_->Options().anti_words,
@@ -259,7 +261,8 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
                                       {"second held out", &in_fresh, &out_fresh},
                                       {"third held out", &in_third, &out_third},
                                       {"fourth held out", &in_fourth, &out_fourth},
-                                      {"fifth held out", &in_fifth, &out_fifth}}) {
+                                      {"fifth held out", &in_fifth, &out_fifth},
+                                      {"sixth held out", &in_sixth, &out_sixth}}) {
     std::printf("%-28s %10.1f%% / %8.1f%% %10.1f%% / %8.1f%%\n", name,
                 100 * FlaggedAt(in->margins, shipped), 100 * FlaggedAt(out->margins, shipped),
                 100 * in->Rejected(), 100 * out->Rejected());
@@ -278,7 +281,9 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
                                 {"in 4th held", &in_fourth},
                                 {"out 4th held", &out_fourth},
                                 {"in 5th held", &in_fifth},
-                                {"out 5th held", &out_fifth}}) {
+                                {"out 5th held", &out_fifth},
+                                {"in 6th held", &in_sixth},
+                                {"out 6th held", &out_sixth}}) {
     std::vector<double> v = j->margins;
     std::sort(v.begin(), v.end());
     std::printf("  %-14s", name);
@@ -290,17 +295,18 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
       "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
       "in-grammar ones; measured (whole rule) %.1f %% / %.1f %% (first set), %.1f %% / %.1f %% "
       "(second), %.1f %% / %.1f %% (third), %.1f %% / %.1f %% (fourth), %.1f %% / %.1f %% "
-      "(fifth)\n",
+      "(fifth), %.1f %% / %.1f %% (sixth)\n",
       100 * out_held.Rejected(), 100 * in_held.Rejected(), 100 * out_fresh.Rejected(),
       100 * in_fresh.Rejected(), 100 * out_third.Rejected(), 100 * in_third.Rejected(),
       100 * out_fourth.Rejected(), 100 * in_fourth.Rejected(), 100 * out_fifth.Rejected(),
-      100 * in_fifth.Rejected());
+      100 * in_fifth.Rejected(), 100 * out_sixth.Rejected(), 100 * in_sixth.Rejected());
   std::printf(
       "whole rule, recordings flagged (in / out of 105, 120): first %d / %d, second %d / "
-      "%d, third %d / %d, fourth %d / %d, fifth %d / %d; tuning half %d / %d of 50\n",
+      "%d, third %d / %d, fourth %d / %d, fifth %d / %d, sixth %d / %d; tuning half %d / %d\n",
       in_held.rejected, out_held.rejected, in_fresh.rejected, out_fresh.rejected, in_third.rejected,
       out_third.rejected, in_fourth.rejected, out_fourth.rejected, in_fifth.rejected,
-      out_fifth.rejected, in_tuning.rejected, out_tuning.rejected);
+      out_fifth.rejected, in_sixth.rejected, out_sixth.rejected, in_tuning.rejected,
+      out_tuning.rejected);
   // The deciding score alone, as in the third round. First held-out set: 10 of 105 in-grammar
   // and 91 of 105 out-of-grammar recordings flagged (the goal holds): at most 12, at least 89.
   EXPECT_LE(FlaggedAt(in_held.margins, shipped), 0.12);
@@ -353,27 +359,63 @@ TEST_F(SpeechCorpus, DISABLED_RejectionTuningGrid) {
   const char* grid = std::getenv("HMI_REJECTION_GRID");
   ASSERT_TRUE(grid) << "HMI_REJECTION_GRID is not set";
   const bool accuracy = std::getenv("HMI_GRID_ACCURACY") != nullptr;
-  const bool fifth = std::getenv("HMI_GRID_FIFTH") != nullptr;
+  const bool dump = std::getenv("HMI_GRID_DUMP") != nullptr;
   std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
-  if (fifth) {
-    tuning_voices.assign({{"flite", "slt"}, {"flite", "kal16"}});
-    tuning_voices.push_back({"espeak-ng", "en-us-nyc"});
-    tuning_voices.push_back({"flite", "rms"});
+  if (const char* more = std::getenv("HMI_GRID_VOICES")) {  // "engine:name ...", more tuning voices
+    std::stringstream voices(more);
+    for (std::string v; voices >> v;) {
+      tuning_voices.push_back({v.substr(0, v.find(':')), v.substr(v.find(':') + 1)});
+    }
   }
-  std::vector<std::string> in = t::InGrammarTuning(), out = t::OutOfGrammarTuning();
-  in.insert(in.end(), t::InGrammarNearMissTuning().begin(), t::InGrammarNearMissTuning().end());
-  out.insert(out.end(), t::OutOfGrammarNearMissTuning().begin(),
-             t::OutOfGrammarNearMissTuning().end());
-  if (fifth) in = t::InGrammarFifthHeldOut(), out = t::OutOfGrammarFifthHeldOut();
+  // What is decoded: the tuning sentences (tags "in", "out"), or held-out sets K with their voices
+  // (tags "inK", "outK").
+  struct Part {
+    std::string name;
+    std::vector<Voice> voices;
+    std::vector<std::string> in, out;
+  };
+  std::vector<Part> parts(1,
+                          {"tuning", tuning_voices, t::InGrammarTuning(), t::OutOfGrammarTuning()});
+  Part& tuning = parts.front();
+  tuning.in.insert(tuning.in.end(), t::InGrammarNearMissTuning().begin(),
+                   t::InGrammarNearMissTuning().end());
+  tuning.out.insert(tuning.out.end(), t::OutOfGrammarNearMissTuning().begin(),
+                    t::OutOfGrammarNearMissTuning().end());
+  std::string held = std::getenv("HMI_GRID_FIFTH") ? "5" : "";
+  if (const char* sets = std::getenv("HMI_GRID_HELD_OUT")) held = sets;
+  if (!held.empty()) {
+    const std::vector<Voice> first = {
+        {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
+    std::vector<Voice> four = first;
+    four.push_back({"flite", "rms"});
+    const std::vector<Part> sets = {
+        {"1", first, t::InGrammarHeldOut(), t::OutOfGrammarHeldOut()},
+        {"2", four, t::InGrammarFreshHeldOut(), t::OutOfGrammarFreshHeldOut()},
+        {"3", four, t::InGrammarThirdHeldOut(), t::OutOfGrammarThirdHeldOut()},
+        {"4", four, t::InGrammarFourthHeldOut(), t::OutOfGrammarFourthHeldOut()},
+        {"5", four, t::InGrammarFifthHeldOut(), t::OutOfGrammarFifthHeldOut()},
+        {"6", four, t::InGrammarSixthHeldOut(), t::OutOfGrammarSixthHeldOut()}};
+    parts.clear();
+    std::stringstream chosen(held);
+    for (std::size_t k; chosen >> k;) {
+      ASSERT_TRUE(k >= 1 && k <= sets.size()) << held;
+      parts.push_back(sets[k - 1]);
+    }
+  }
   std::stringstream configs(grid);
   for (std::string config; configs >> config;) {
     plan::RecogniserOptions options = recogniser_->Options();
     double distance = 1.0;
-    ASSERT_EQ(std::sscanf(config.c_str(), "%lf,%lf,%lf", &distance, &options.anti_word_penalty,
-                          &options.anti_word_penalty_per_phone),
+    ASSERT_GE(std::sscanf(config.c_str(), "%lf,%lf,%lf,%lf", &distance, &options.anti_word_penalty,
+                          &options.anti_word_penalty_per_phone, &options.rejection_margin),
               3)
         << config;
     options.anti_word_min_distance = static_cast<std::size_t>(distance);
+    if (const char* check = std::getenv("HMI_GRID_WORD_CHECK")) {  // "L,W": the per-word check
+      double frames = 0.0;
+      ASSERT_EQ(std::sscanf(check, "%lf,%lf", &frames, &options.word_check_margin), 2);
+      options.word_check_frames = static_cast<std::size_t>(frames);
+    }
     std::unique_ptr<plan::Recogniser> recognisers[2] = {t::BundledCommandRecogniser(options),
                                                         t::BundledCommandRecogniser(options)};
     ASSERT_TRUE(recognisers[0] && recognisers[1]);
@@ -394,6 +436,18 @@ TEST_F(SpeechCorpus, DISABLED_RejectionTuningGrid) {
             ASSERT_TRUE(audio) << audio.error().message;
             const plan::Utterance u = recognisers[first]->Decode(
                 t::Condition(audio->samples, kClean, 1000u + unsigned(i)));
+            if (dump) {  // one line per recording: what the rule's parts saw
+              std::string words;
+              for (std::size_t w = 0; w < u.deciding_word_margins.size(); ++w) {
+                words += " " + std::to_string(u.deciding_word_margins[w]).substr(0, 6) + ":" +
+                         std::to_string(
+                             w < u.deciding_word_frames.size() ? u.deciding_word_frames[w] : 0);
+              }
+              std::printf("rec|%s|%s|%s|%s|%d|%.3f|%zu|%s|%s\n", tag.c_str(),
+                          voices[k].Label().c_str(), sentences[i].c_str(), u.best_guess.c_str(),
+                          int(u.understood), u.deciding_score.value_or(-1e9),
+                          u.anti_words_used.value_or(0), u.competitor_guess.c_str(), words.c_str());
+            }
             Count& c = counts[k];
             ++c.n;
             const bool right = u.best_guess == sentences[i];
@@ -419,14 +473,18 @@ TEST_F(SpeechCorpus, DISABLED_RejectionTuningGrid) {
       }
       return total;
     };
-    const Count ci = count(tuning_voices, in, "in"), co = count(tuning_voices, out, "out");
-    std::printf(
-        "grid %s (anti-words %zu): %s in %d / %d flagged (anti-word %d), out %d / %d "
-        "(anti-word %d)\n",
-        config.c_str(), options.anti_words, fifth ? "fifth held-out set" : "tuning", ci.rule, ci.n,
-        ci.anti, co.rule, co.n, co.anti);
-    for (const std::string& f : ci.flagged) std::printf("    in flagged: %s\n", f.c_str());
-    for (const std::string& f : co.flagged) std::printf("    out flagged: %s\n", f.c_str());
+    for (const Part& part : parts) {
+      const std::string suffix = part.name == "tuning" ? "" : part.name;
+      const Count ci = count(part.voices, part.in, "in" + suffix);
+      const Count co = count(part.voices, part.out, "out" + suffix);
+      std::printf(
+          "grid %s (anti-words %zu): %s in %d / %d flagged (anti-word %d), out %d / %d "
+          "(anti-word %d)\n",
+          config.c_str(), options.anti_words, part.name.c_str(), ci.rule, ci.n, ci.anti, co.rule,
+          co.n, co.anti);
+      for (const std::string& f : ci.flagged) std::printf("    in flagged: %s\n", f.c_str());
+      for (const std::string& f : co.flagged) std::printf("    out flagged: %s\n", f.c_str());
+    }
     if (accuracy) {
       const Count fl = count(kFlite, t::CommandCorpus(), "fl");
       const Count us =

@@ -23,6 +23,7 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "speech_graphs.hpp"
@@ -103,6 +104,8 @@ stereo::Expected<void> RecogniserOptions::Check() const {
     return stereo::Unexpected("speech: anti_word_penalty must be >= 0");
   if (!std::isfinite(anti_word_penalty_per_phone))
     return stereo::Unexpected("speech: anti_word_penalty_per_phone must be finite");
+  if (!std::isfinite(word_check_margin))
+    return stereo::Unexpected("speech: word_check_margin must be finite");
   if (!(word_insertion_penalty > 0.0 && word_insertion_penalty <= 1.0)) {
     return stereo::Unexpected("speech: word_insertion_penalty must be in (0, 1]");
   }
@@ -351,6 +354,7 @@ Utterance Recogniser::Finish() {
       options_.deciding_floor < floors.size() ? options_.deciding_floor : 0;
   std::optional<Utterance> best;
   std::optional<double> deciding_score;
+  std::pair<std::vector<double>, std::vector<int>> deciding_words;  // margins, frames
   struct {
     std::string guess;
     std::optional<std::size_t> used;
@@ -377,6 +381,13 @@ Utterance Recogniser::Finish() {
     if (d.phones) ps_end_utt(d.phones);
     Utterance u = ReadHypothesis();
     u.noise_floor = i;
+    if (i == deciding) {
+      deciding_words.first = u.word_margins;
+      for (const SpokenWord& w : u.words) {
+        deciding_words.second.push_back(static_cast<int>(
+            std::lround((w.end.value_or(0.0) - w.start.value_or(0.0)) * kFramesPerSecond)));
+      }
+    }
     if (i == deciding && u.margin && u.word_frames_margin) {
       deciding_score = *u.margin + options_.decision_word_weight * *u.word_frames_margin;
       // Only where the score lets it through: the competitor can only add a rejection.
@@ -391,6 +402,17 @@ Utterance Recogniser::Finish() {
     }
   }
   best->deciding_score = deciding_score;
+  best->deciding_word_margins = std::move(deciding_words.first);
+  best->deciding_word_frames = std::move(deciding_words.second);
+  for (std::size_t w = 0; options_.word_check_frames > 0 && w < best->deciding_word_frames.size() &&
+                          w < best->deciding_word_margins.size();
+       ++w) {
+    const double m = best->deciding_word_margins[w];
+    if (best->deciding_word_frames[w] >= static_cast<int>(options_.word_check_frames) &&
+        (!best->long_word_margin || m < *best->long_word_margin)) {
+      best->long_word_margin = m;
+    }
+  }
   best->competitor_guess = competitor.guess;
   best->anti_words_used = competitor.used;
   Decide(*best, deciding_score);
@@ -521,6 +543,11 @@ void Recogniser::Decide(Utterance& u, std::optional<double> score) const {
                    " below -" + std::to_string(options_.rejection_margin).substr(0, 4) +
                    " (the grammar fits much worse than free phones); best guess '" + u.best_guess +
                    "'";
+      } else if (u.long_word_margin && *u.long_word_margin < options_.word_check_margin) {
+        u.reason = "out of grammar: a word of the command fits much worse than free phones (word " +
+                   std::string("margin ") + std::to_string(*u.long_word_margin).substr(0, 5) +
+                   " below " + std::to_string(options_.word_check_margin).substr(0, 5) +
+                   "); best guess '" + u.best_guess + "'";
       } else {
         u.understood = true;
       }

@@ -59,11 +59,18 @@ struct Utterance {
   // (empty: that decode found no grammar path).
   std::size_t noise_floor = 0;
   std::optional<double> deciding_score;
+  // The deciding floor's decode, word by word (its words may differ from best_guess): each word's
+  // margin as in word_margins, and its length in frames (10 ms).
+  std::vector<double> deciding_word_margins;
+  std::vector<int> deciding_word_frames;
   // The competitor search (RecogniserOptions::anti_words) on the deciding floor's audio, run
   // where the deciding score does not reject: its answer, anti-words included, and how many of
   // its words are anti-words (empty: not run).
   std::string competitor_guess;
   std::optional<std::size_t> anti_words_used;
+  // The lowest of deciding_word_margins among the words at least
+  // RecogniserOptions::word_check_frames long (empty: the check is off, or no word is that long).
+  std::optional<double> long_word_margin;
 };
 
 // The DATASET.md "hmi-listen" object: text, words[{word,start,end}], confidence, understood,

@@ -103,6 +103,12 @@ struct RecogniserOptions {
   // in-grammar and 0-3 fewer out-of-grammar recordings, better on none.
   std::size_t anti_word_min_distance = 1;
   double anti_word_penalty_per_phone = 0.0;
+  // A per-word check against the phone loop (sixth round, docs/speech.md): rejected also where a
+  // word of the deciding floor's decode at least word_check_frames long (10 ms frames) has a word
+  // margin (its acoustic score against the phone loop's over its frames, per frame) below
+  // word_check_margin (Utterance::long_word_margin). 0 frames: no check.
+  std::size_t word_check_frames = 0;
+  double word_check_margin = 0.0;
   bool phone_loop = true;  // false: no rejection (confidence 1 for any answer)
   // Decoder settings, chosen by a small sweep on the synthetic command corpus (docs/speech.md):
   // pocketsphinx's -wip (default 0.65; lower inserts fewer short words such as "can", "to me")
