@@ -356,6 +356,24 @@ TEST_F(StripeEvalTest, ScoresTheSceneAndListsTheBrokenOne) {
     ASSERT_EQ(scene["results"].size(), 3u);
     EXPECT_TRUE(scene["results"][2].contains("timing_ms"));
     not_whole += scene["results"][2]["blobs"]["scenes_whole"].get<int>() == 0 ? 1 : 0;
+    // Each scene's failures: one for every object not whole and every spurious blob.
+    for (const auto& r : scene["results"]) {
+      const auto& b = r["blobs"];
+      std::map<std::string, int> kinds;
+      for (const auto& f : b["failures"]) {
+        ++kinds[f["kind"].get<std::string>()];
+        EXPECT_EQ(f.contains("class"), f["kind"] != "spurious") << f;
+        if (f["kind"] == "missed") {
+          EXPECT_EQ(f["blobs"], 0) << f;
+        }
+        if (f["kind"] == "split") {
+          EXPECT_GE(f["blobs"].get<int>(), 2) << f;
+        }
+      }
+      for (const char* kind : {"missed", "split", "merged", "spurious"}) {
+        EXPECT_EQ(kinds[kind], b[kind].get<int>()) << kind;
+      }
+    }
   }
   // The summary names the scenes whose blobs were not all whole.
   EXPECT_EQ(not_whole, j["results"][2]["blobs"]["scenes"].get<int>() -
