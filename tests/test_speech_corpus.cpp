@@ -4,11 +4,8 @@
 // real-time factor per voice and condition; checks issue 8's goal of >= 95 % of sentences on
 // clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal, >= 80 % of
 // out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, is checked as floors at
-// what is measured and as the goal where it is met: with the fourth round's competitor search
-// (anti-words) it holds on the second, third, fourth and fifth held-out sets (95.0 % / 5.8 %,
-// 88.3 % / 8.3 %, 93.3 % / 5.0 %, 87.5 % / 7.5 %), the fourth written before the competitor was
-// tried and the fifth before the fifth round's options (not adopted), and not on the first
-// (97.1 % of its out-of-grammar recordings flagged, but 13.3 % of its in-grammar ones).
+// what is measured and as the goal where it is met: with the sixth round's rule it holds on all
+// six held-out sets (docs/speech.md, Rejection, sixth round).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -217,21 +214,24 @@ double TunedThreshold(std::vector<double> in, std::vector<double> out) {
 }
 
 // Issue 8: >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, on
-// sentences (and voices) the rule was not chosen on. The deciding score alone (third round,
-// threshold 1.87) met it on the first held-out set (35 + 35 sentences), 86.7 % / 9.5 %, not on
-// the second (30 + 30, also spoken by flite rms), 70.8 % / 3.3 %, nor on the third (30 + 30, 20
-// of its 30 out-of-grammar sentences near misses, a command with a word the grammar lacks),
-// 39.2 % / 4.2 %. The fourth round adds the competitor search (anti-words, its penalty chosen on
-// the tuning set and its near-miss addition, which this test leaves out for time) and measured
-// it on a fourth set written before it was tried (30 + 30, 24 near misses). Checked: the deciding
-// score alone on sets 1-3 as before (the words and scores are unchanged), the whole rule on the
-// tuning set and sets 1-4, floors about two sentences under what was measured, the goal itself
-// where it was met; the fifth set (30 + 30, 24 near misses), written before the fifth round's
-// options were tried, likewise. The score's threshold is chosen on the original tuning half by
-// the rule that chose the shipped default and must agree with it.
+// sentences the rule was not chosen on. The rule (docs/speech.md, Rejection): the deciding score
+// under a threshold, an anti-word in the competitor search's best path, or (sixth round) a word
+// of at least 20 frames that fits far worse than free phones. Its threshold and penalty were
+// chosen again in the sixth round, on tuning recordings that include espeak-ng en-us-nyc (a
+// tuning voice since then, and one of the held-out sets' voices: those sets' sentences, not
+// that voice, are held out), and measured once on the six held-out sets: the goal holds on all
+// six (the first had missed it by its in-grammar half with the fourth round's rule, 13.3 %).
+// Checked: the deciding score alone on sets 1-3, the whole rule on the original tuning half and
+// sets 1-6, floors about two recordings under what was measured, the goal itself where it was
+// met. The score's threshold is chosen on the original tuning half (its three voices) by the rule
+// that chose the shipped default and must agree with it. The sets: the first (35 + 35), the
+// second (30 + 30, also spoken by flite rms), the third (30 + 30, 20 near misses, a command with
+// a word the grammar lacks), the fourth, fifth and sixth (30 + 30, 24 near misses each), each
+// written before the round that first measured it was tried.
 TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   namespace t = plan::testing;
-  const std::vector<Voice> tuning_voices = {{"flite", "awb"}, {"espeak-ng", "en-us"}};
+  const std::vector<Voice> tuning_voices = {
+      {"flite", "awb"}, {"espeak-ng", "en-us"}, {"espeak-ng", "en-us-nyc"}};
   const std::vector<Voice> held_out_voices = {
       {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
   std::vector<Voice> fresh_voices = held_out_voices;
@@ -307,53 +307,67 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
       out_third.rejected, in_fourth.rejected, out_fourth.rejected, in_fifth.rejected,
       out_fifth.rejected, in_sixth.rejected, out_sixth.rejected, in_tuning.rejected,
       out_tuning.rejected);
-  // The deciding score alone, as in the third round. First held-out set: 10 of 105 in-grammar
-  // and 91 of 105 out-of-grammar recordings flagged (the goal holds): at most 12, at least 89.
-  EXPECT_LE(FlaggedAt(in_held.margins, shipped), 0.12);
-  EXPECT_GE(FlaggedAt(out_held.margins, shipped), 0.84);
-  // Second held-out set: 4 of 120 and 85 of 120: at most 7, at least 82.
-  EXPECT_LE(FlaggedAt(in_fresh.margins, shipped), 0.06);
-  EXPECT_GE(FlaggedAt(out_fresh.margins, shipped), 0.68);
-  // Third held-out set: 5 of 120 and 47 of 120: at most 7, at least 45.
-  EXPECT_LE(FlaggedAt(in_third.margins, shipped), 0.06);
-  EXPECT_GE(FlaggedAt(out_third.margins, shipped), 0.37);
-  // The whole rule (rejected recordings, as measured with the adopted graph; the floors stand two
-  // recordings under, the goal itself where it was met). Tuning half: 2 of 50 in-grammar, 50 of
-  // 50 out-of-grammar.
-  EXPECT_LE(in_tuning.rejected, 4);
-  EXPECT_GE(out_tuning.rejected, 48);
-  // First held-out set: 14 of 105 and 102 of 105 (the in-grammar half is not met).
-  EXPECT_LE(in_held.rejected, 16);
+  // The deciding score alone (the sixth round's threshold, 2.09). First held-out set: 5 of 105
+  // in-grammar and 83 of 105 out-of-grammar recordings flagged: at most 7, at least 81.
+  EXPECT_LE(FlaggedAt(in_held.margins, shipped), 7 / 105.0);
+  EXPECT_GE(FlaggedAt(out_held.margins, shipped), 81 / 105.0);
+  // Second held-out set: 4 of 120 and 80 of 120.
+  EXPECT_LE(FlaggedAt(in_fresh.margins, shipped), 6 / 120.0);
+  EXPECT_GE(FlaggedAt(out_fresh.margins, shipped), 78 / 120.0);
+  // Third held-out set: 3 of 120 and 43 of 120.
+  EXPECT_LE(FlaggedAt(in_third.margins, shipped), 5 / 120.0);
+  EXPECT_GE(FlaggedAt(out_third.margins, shipped), 41 / 120.0);
+  // The whole rule (rejected recordings, as measured with the sixth round's rule: threshold 2.09,
+  // penalty 85, the word check; the floors stand two recordings under, the goal itself where it
+  // was met). Tuning half, now with espeak-ng en-us-nyc: 5 of 75 in-grammar, 75 of 75
+  // out-of-grammar.
+  EXPECT_LE(in_tuning.rejected, 7);
+  EXPECT_GE(out_tuning.rejected, 73);
+  // First held-out set: 8 of 105 and 102 of 105 (met).
+  EXPECT_LE(in_held.rejected, 10);
   EXPECT_GE(out_held.rejected, 100);
-  // Second: 7 of 120 and 114 of 120 (met).
-  EXPECT_LE(in_fresh.rejected, 9);
-  EXPECT_GE(out_fresh.rejected, 112);
-  // Third: 10 of 120 and 106 of 120 (met; the goal's ceiling, 12, is two over).
-  EXPECT_LE(in_third.rejected, 12);
-  EXPECT_GE(out_third.rejected, 104);
-  // Fourth, written before the competitor was tried: 6 of 120 and 112 of 120 (met).
+  EXPECT_LE(in_held.Rejected(), 0.10);
+  EXPECT_GE(out_held.Rejected(), 0.80);
+  // Second: 6 of 120 and 113 of 120 (met).
+  EXPECT_LE(in_fresh.rejected, 8);
+  EXPECT_GE(out_fresh.rejected, 111);
+  EXPECT_LE(in_fresh.Rejected(), 0.10);
+  EXPECT_GE(out_fresh.Rejected(), 0.80);
+  // Third: 4 of 120 and 102 of 120 (met).
+  EXPECT_LE(in_third.rejected, 6);
+  EXPECT_GE(out_third.rejected, 100);
+  EXPECT_LE(in_third.Rejected(), 0.10);
+  EXPECT_GE(out_third.Rejected(), 0.80);
+  // Fourth, written before the competitor was tried: 6 of 120 and 106 of 120 (met).
   EXPECT_LE(in_fourth.rejected, 8);
-  EXPECT_GE(out_fourth.rejected, 110);
+  EXPECT_GE(out_fourth.rejected, 104);
   EXPECT_LE(in_fourth.Rejected(), 0.10);
   EXPECT_GE(out_fourth.Rejected(), 0.80);
-  // Fifth, written before the fifth round's options were tried (not adopted): 9 of 120 and 105
-  // of 120 (met); the deciding score alone 5 and 50.
-  EXPECT_LE(in_fifth.rejected, 11);
-  EXPECT_GE(out_fifth.rejected, 103);
+  // Fifth, written before the fifth round: 6 of 120 and 102 of 120 (met).
+  EXPECT_LE(in_fifth.rejected, 8);
+  EXPECT_GE(out_fifth.rejected, 100);
   EXPECT_LE(in_fifth.Rejected(), 0.10);
   EXPECT_GE(out_fifth.Rejected(), 0.80);
+  // Sixth, written before this round was tried or measured: 5 of 120 and 100 of 120 (met).
+  EXPECT_LE(in_sixth.rejected, 7);
+  EXPECT_GE(out_sixth.rejected, 98);
+  EXPECT_LE(in_sixth.Rejected(), 0.10);
+  EXPECT_GE(out_sixth.Rejected(), 0.80);
 }
 
-// The fifth round's tuning tool (docs/speech.md, Rejection, fifth round), not run by ctest:
-// `test_speech_corpus --gtest_also_run_disabled_tests --gtest_filter='*RejectionTuningGrid'`
-// with HMI_REJECTION_GRID="D,P,Q ..." decodes the tuning sentences (the original half and the
-// near-miss addition, the tuning voices) once for each competitor setting, D
-// anti_word_min_distance, P anti_word_penalty, Q anti_word_penalty_per_phone, and prints the
-// recordings flagged by the whole rule and by the anti-word alone; with HMI_GRID_ACCURACY=1 also
-// the accuracy corpus's clean flite and US espeak-ng voices (accepted and rejected). Only tuning
-// sentences and the accuracy corpus: the held-out sets are measured by the test above; with
-// HMI_GRID_FIFTH=1 the fifth held-out set (its four voices) in place of the tuning sentences,
-// which gave the fourth round's rule's figures on it once the fifth round's choices were fixed.
+// The rejection rounds' tuning tool (docs/speech.md, Rejection, fifth and sixth rounds), not run
+// by ctest: `test_speech_corpus --gtest_also_run_disabled_tests
+// --gtest_filter='*RejectionTuningGrid'` with HMI_REJECTION_GRID="D,P,Q[,T] ..." decodes the
+// tuning sentences (the original half and the near-miss addition, the tuning voices and those of
+// HMI_GRID_VOICES="engine:name ...") once for each setting, D anti_word_min_distance, P
+// anti_word_penalty, Q anti_word_penalty_per_phone, T rejection_margin (HMI_GRID_WORD_CHECK="L,W":
+// word_check_frames, word_check_margin), and prints the recordings flagged by the whole rule and
+// by the anti-word alone; HMI_GRID_DUMP=1 adds a line per recording (deciding score, anti-words,
+// the deciding decode's word margins and lengths); HMI_GRID_ACCURACY=1 adds the accuracy
+// corpus's clean flite and US espeak-ng voices (accepted and rejected). HMI_GRID_HELD_OUT="K ..."
+// (HMI_GRID_FIFTH=1: "5") decodes held-out sets K with their voices in place of the tuning
+// sentences: the sixth round's single held-out measurement of its choice, and the shipped rule's
+// figures on a set once a round's choice was fixed.
 TEST_F(SpeechCorpus, DISABLED_RejectionTuningGrid) {
   namespace t = plan::testing;
   const char* grid = std::getenv("HMI_REJECTION_GRID");

@@ -70,8 +70,9 @@ struct RecogniserOptions {
   // above) is below -rejection_margin is out of grammar. Chosen on the tuning corpus of
   // docs/speech.md: the middle of the thresholds that meet the goal there (between the strictest
   // that flags at most 10 % of its in-grammar sentences and the loosest that flags at least 80 %
-  // of its out-of-grammar ones).
-  double rejection_margin = 1.87;
+  // of its out-of-grammar ones); since the sixth round its tuning voices include espeak-ng
+  // en-us-nyc (1.87 before).
+  double rejection_margin = 2.09;
   double decision_word_weight = 0.25;  // word_frames_margin's share of the deciding score
   // Which decode's score decides: 0 the first floor's (noise_floor_db), i >= 1 that of
   // combined_noise_floors[i - 1]; the first floor's where that floor is not decoded (batch_cmn
@@ -91,7 +92,7 @@ struct RecogniserOptions {
   // an anti-word. 0 anti_words: no competitor search.
   std::size_t anti_words = 300;
   std::size_t anti_word_min_phones = 3;
-  double anti_word_penalty = 70.0;
+  double anti_word_penalty = 85.0;  // sixth round (70 before), docs/speech.md
   // Tried in the fifth round and not adopted (docs/speech.md; the defaults are the fourth
   // round's rule): leave out anti-words whose pronunciation is fewer than anti_word_min_distance
   // phones (substituted, inserted or deleted) from one of the grammar's pronunciations, variants
@@ -106,9 +107,10 @@ struct RecogniserOptions {
   // A per-word check against the phone loop (sixth round, docs/speech.md): rejected also where a
   // word of the deciding floor's decode at least word_check_frames long (10 ms frames) has a word
   // margin (its acoustic score against the phone loop's over its frames, per frame) below
-  // word_check_margin (Utterance::long_word_margin). 0 frames: no check.
-  std::size_t word_check_frames = 0;
-  double word_check_margin = 0.0;
+  // word_check_margin (Utterance::long_word_margin). 0 frames: no check. The margin is the
+  // lowest such value among the tuning in-grammar recordings the rest of the rule accepts.
+  std::size_t word_check_frames = 20;
+  double word_check_margin = -7.55;
   bool phone_loop = true;  // false: no rejection (confidence 1 for any answer)
   // Decoder settings, chosen by a small sweep on the synthetic command corpus (docs/speech.md):
   // pocketsphinx's -wip (default 0.65; lower inserts fewer short words such as "can", "to me")
