@@ -323,36 +323,23 @@ TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   // out-of-grammar.
   EXPECT_LE(in_tuning.rejected, 7);
   EXPECT_GE(out_tuning.rejected, 73);
-  // First held-out set: 8 of 105 and 102 of 105 (met).
-  EXPECT_LE(in_held.rejected, 10);
-  EXPECT_GE(out_held.rejected, 100);
-  EXPECT_LE(in_held.Rejected(), 0.10);
-  EXPECT_GE(out_held.Rejected(), 0.80);
-  // Second: 6 of 120 and 113 of 120 (met).
-  EXPECT_LE(in_fresh.rejected, 8);
-  EXPECT_GE(out_fresh.rejected, 111);
-  EXPECT_LE(in_fresh.Rejected(), 0.10);
-  EXPECT_GE(out_fresh.Rejected(), 0.80);
-  // Third: 4 of 120 and 102 of 120 (met).
-  EXPECT_LE(in_third.rejected, 6);
-  EXPECT_GE(out_third.rejected, 100);
-  EXPECT_LE(in_third.Rejected(), 0.10);
-  EXPECT_GE(out_third.Rejected(), 0.80);
-  // Fourth, written before the competitor was tried: 6 of 120 and 106 of 120 (met).
-  EXPECT_LE(in_fourth.rejected, 8);
-  EXPECT_GE(out_fourth.rejected, 104);
-  EXPECT_LE(in_fourth.Rejected(), 0.10);
-  EXPECT_GE(out_fourth.Rejected(), 0.80);
-  // Fifth, written before the fifth round: 6 of 120 and 102 of 120 (met).
-  EXPECT_LE(in_fifth.rejected, 8);
-  EXPECT_GE(out_fifth.rejected, 100);
-  EXPECT_LE(in_fifth.Rejected(), 0.10);
-  EXPECT_GE(out_fifth.Rejected(), 0.80);
-  // Sixth, written before this round was tried or measured: 5 of 120 and 100 of 120 (met).
-  EXPECT_LE(in_sixth.rejected, 7);
-  EXPECT_GE(out_sixth.rejected, 98);
-  EXPECT_LE(in_sixth.Rejected(), 0.10);
-  EXPECT_GE(out_sixth.Rejected(), 0.80);
+  // Each held-out set: in-grammar and out-of-grammar recordings flagged when measured (the sixth
+  // round's one held-out run; the goal held on all six), at most two more and at least two fewer,
+  // and the goal itself. The fourth set was written before the competitor was tried, the fifth
+  // before the fifth round, the sixth before this round was tried or measured.
+  const struct {
+    const char* name;
+    const Judged *in, *out;
+    int in_measured, out_measured;
+  } sets[] = {{"first", &in_held, &out_held, 8, 102},   {"second", &in_fresh, &out_fresh, 6, 113},
+              {"third", &in_third, &out_third, 4, 102}, {"fourth", &in_fourth, &out_fourth, 6, 106},
+              {"fifth", &in_fifth, &out_fifth, 6, 102}, {"sixth", &in_sixth, &out_sixth, 5, 100}};
+  for (const auto& set : sets) {
+    EXPECT_LE(set.in->rejected, set.in_measured + 2) << set.name;
+    EXPECT_GE(set.out->rejected, set.out_measured - 2) << set.name;
+    EXPECT_LE(set.in->Rejected(), 0.10) << set.name;
+    EXPECT_GE(set.out->Rejected(), 0.80) << set.name;
+  }
 }
 
 // The rejection rounds' tuning tool (docs/speech.md, Rejection, fifth and sixth rounds), not run
