@@ -34,6 +34,8 @@
 // ("anti-words") allowed in place of its words; an anti-word in that search's best path rejects
 // it (a command with one word the grammar lacks is otherwise forced onto the nearest command,
 // and a score over the whole utterance dilutes that one word; RecogniserOptions::anti_words).
+// A word of the deciding decode that is long and fits far worse than the phone loop's free
+// phones rejects it too (RecogniserOptions::word_check_frames).
 //
 // Word times come from the grammar path's segmentation at 100 frames per second, in seconds from
 // the start of the audio fed since Start(); silence removal is off so pauses keep their length.
