@@ -425,12 +425,39 @@ TEST_F(StripeEvalTest, ShardsMergeIntoTheUnshardedResult) {
   }
 }
 
+// --failures-dir: a picture of each scene not whole, and of no other.
+TEST_F(StripeEvalTest, PicturesTheScenesNotWhole) {
+  const fs::path json = root_ / "failures.json", pictures = root_ / "failures";
+  const ToolRun run =
+      Eval("--dataset '" + dataset_.string() + "' --quiet --matcher paper" + " --json '" +
+               json.string() + "' --failures-dir '" + pictures.string() + "'",
+           root_);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto j = nlohmann::json::parse(*stereo::ReadTextFile(json));
+  int not_whole = 0;
+  for (const auto& scene : j["per_scene"]) {
+    const fs::path png = pictures / (scene["scene"].get<std::string>() + ".png");
+    const bool failed = !scene["results"][0]["blobs"]["failures"].empty();
+    EXPECT_EQ(fs::exists(png), failed) << png;
+    if (!failed) continue;
+    ++not_whole;
+    const cv::Mat picture = cv::imread(png.string());
+    ASSERT_FALSE(picture.empty()) << png;
+    EXPECT_EQ(picture.cols, 2 * 640);
+    EXPECT_EQ(picture.rows, 486);
+  }
+  // The paper's matcher leaves some of these scenes not whole (else the test shows nothing).
+  EXPECT_GT(not_whole, 0);
+}
+
 TEST_F(StripeEvalTest, BadArgumentsExitTwo) {
   const fs::path json = root_ / "never.json";
   for (const std::string& args : {"--dataset '" + dataset_.string() + "' --sweep 0.3",
                                   "--dataset '" + dataset_.string() + "' --shard 3/2",
                                   "--dataset '" + dataset_.string() + "' --matcher nope",
                                   "--dataset '" + dataset_.string() + "' --weights 0,0,0",
+                                  "--dataset '" + dataset_.string() + "' --failures-dir '" +
+                                      (root_ / "pictures").string() + "'",
                                   "--dataset '" + (root_ / "absent").string() + "'",
                                   "merge '" + (root_ / "absent.json").string() + "'"}) {
     const bool merge = args.rfind("merge", 0) == 0;

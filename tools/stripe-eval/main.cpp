@@ -5,6 +5,7 @@
 //   stripe-eval --dataset /tmp/eval-set --matcher paper --sweep 0.05 --csv /tmp/sweep.csv
 //   stripe-eval --dataset /tmp/eval-set --shard 0/4 --json part0.json   (one of four nodes)
 //   stripe-eval merge part0.json part1.json part2.json part3.json --json /tmp/eval.json
+//   stripe-eval --dataset /tmp/eval-set --matcher ordered --failures-dir /tmp/failures
 //
 // Extraction runs once per scene; each configuration (matcher x weights) then matches,
 // triangulates and segments. Scenes are spread over --jobs threads. A scene that cannot be read
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "common/perception_flags.hpp"
+#include "common/picture.hpp"
 #include "common/progress.hpp"
 #include "common/tool.hpp"
 #include "stereo/file_io.hpp"
@@ -72,6 +74,7 @@ struct SceneOutcome {
   std::vector<double> recover_ms;                // one per config
   std::vector<stereo::PerceptionTiming> timing;  // one per config
   int segments = 0;                              // left and right together
+  std::string picture_error;                     // --failures-dir: why its picture is missing
 };
 
 std::vector<fs::path> ListScenes(const fs::path& dataset) {
@@ -87,8 +90,11 @@ std::vector<fs::path> ListScenes(const fs::path& dataset) {
   return scenes;
 }
 
+// With `failures_dir`, a scene whose blobs are not all whole (one configuration) gets a picture
+// there, FOLDER-NAME.png: PerceptionOverlay with DrawFailures over it.
 SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& configs,
-                           const stereo::PerceptionOptions& base, bool score_blobs) {
+                           const stereo::PerceptionOptions& base, bool score_blobs,
+                           const fs::path& failures_dir) {
   SceneOutcome out;
   out.name = folder.filename().string();
   const auto scene = stereo::ReadScene(folder);
@@ -121,6 +127,16 @@ SceneOutcome EvaluateScene(const fs::path& folder, const std::vector<Config>& co
       return out;
     }
     out.scores.push_back(scorer.Score(*frame));
+    const stereo::BlobScore& blobs = out.scores.back().blobs;
+    if (!failures_dir.empty() && score_blobs && !blobs.failures.empty()) {
+      cv::Mat picture = tools::PerceptionOverlay(*scene, *stripes, frame->matched.pairs,
+                                                 frame->segmentation.blobs);
+      tools::DrawFailures(picture, *scene, *stripes, *truth, frame->segmentation.blobs,
+                          blobs.failures);
+      if (auto w = tools::WritePng(failures_dir / (out.name + ".png"), picture); !w) {
+        out.picture_error = w.error().message;
+      }
+    }
     out.recover_ms.push_back(frame->timing.matching_ms + frame->timing.triangulation_ms +
                              frame->timing.segmentation_ms);
     out.timing.push_back(frame->timing);
@@ -330,7 +346,7 @@ int main(int argc, char** argv) {
       "  e.g. stripe-eval --dataset /tmp/eval-set --json /tmp/eval.json",
       kTool};
   app.require_subcommand(0, 1);
-  fs::path dataset, json_out, csv_out;
+  fs::path dataset, json_out, csv_out, failures_dir;
   std::vector<std::string> matcher_names;
   double sweep = 0.0;
   std::string shard;
@@ -352,6 +368,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-per-scene", no_per_scene, "write the aggregate only");
   app.add_option("--json", json_out, "write the results here");
   app.add_option("--csv", csv_out, "write one line per configuration here");
+  app.add_option("--failures-dir", failures_dir,
+                 "a picture of each scene not whole here (one configuration): SCENE.png, the "
+                 "objects not whole in red, spurious blobs in orange");
   auto* merge = app.add_subcommand("merge", "adds up the JSON of shards into one result");
   std::vector<fs::path> parts;
   fs::path merge_json, merge_csv;
@@ -411,6 +430,20 @@ int main(int argc, char** argv) {
   }
   if (auto v = base.Validate(); !v) return tools::BadInput(kTool, v.error().message);
   const bool score_blobs = !no_blobs && (blobs_flag || sweep == 0.0);
+  if (!failures_dir.empty()) {
+    if (configs.size() != 1 || !score_blobs) {
+      return tools::BadInput(kTool,
+                             "--failures-dir needs one configuration with blobs (one "
+                             "--matcher, no --sweep, no --no-blobs)");
+    }
+    std::error_code error;
+    fs::create_directories(failures_dir, error);
+    if (error || !fs::is_directory(failures_dir)) {
+      return tools::BadInput(kTool, "--failures-dir " + failures_dir.string() +
+                                        ": cannot make the folder" +
+                                        (error ? " (" + error.message() + ")" : ""));
+    }
+  }
 
   std::vector<fs::path> scenes;
   try {
@@ -430,7 +463,7 @@ int main(int argc, char** argv) {
   tools::Progress progress("scenes", static_cast<int>(scenes.size()), !quiet);
   auto worker = [&] {
     for (std::size_t i; (i = next++) < scenes.size();) {
-      outcomes[i] = EvaluateScene(scenes[i], configs, base, score_blobs);
+      outcomes[i] = EvaluateScene(scenes[i], configs, base, score_blobs, failures_dir);
       progress.Advance();
     }
   };
@@ -519,5 +552,9 @@ int main(int argc, char** argv) {
   }
   PrintSummary(out);
   if (const int code = WriteOutputs(out, json_out, csv_out); code != tools::kExitOk) return code;
+  for (const auto& o : outcomes) {
+    if (!o.picture_error.empty())
+      return tools::BadInput(kTool, "--failures-dir: " + o.picture_error);
+  }
   return evaluated > 0 ? tools::kExitOk : tools::kExitBadInput;
 }

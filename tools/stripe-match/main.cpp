@@ -40,71 +40,6 @@ nlohmann::json SegmentsJson(const std::vector<stereo::StripeSegment>& segments) 
   return out;
 }
 
-// Each blob's box (its footprint rectangle from the table up to its height) drawn into both
-// images through the segments' matrices, white, with its id.
-void DrawBlobs(cv::Mat& canvas, const stereo::SceneStripes& stripes, double table_z, int width,
-               const std::vector<stereo::Blob>& blobs) {
-  for (const stereo::Blob& b : blobs) {
-    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-    std::vector<Eigen::Vector3d> corners;
-    for (const double z : {table_z, table_z + b.height}) {
-      for (const auto& [u, v] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
-        const double dx = u * b.size.x() / 2, dy = v * b.size.y() / 2;
-        corners.emplace_back(b.centroid.x() + c * dx - s * dy, b.centroid.y() + s * dx + c * dy, z);
-      }
-    }
-    for (const auto& [P, offset] : {std::pair{&stripes.P_left, 0}, {&stripes.P_right, width}}) {
-      std::vector<cv::Point2f> px;
-      for (const auto& corner : corners) {
-        const Eigen::Vector2d p = stereo::ProjectPoint(*P, corner);
-        px.emplace_back(static_cast<float>(p.x() + offset), static_cast<float>(p.y()));
-      }
-      for (int i = 0; i < 4; ++i) {
-        for (const auto& [a, e] :
-             {std::pair{i, (i + 1) % 4}, {i + 4, (i + 1) % 4 + 4}, {i, i + 4}}) {
-          cv::line(canvas, px[a], px[e], cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-        }
-      }
-      cv::putText(canvas, std::to_string(b.id), px[4], cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                  cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    }
-  }
-}
-
-// Segments in grey, pairs in one colour on both sides, blob boxes in white; on a rig that
-// needed rectification, over the rectified images the segments come from.
-cv::Mat Overlay(const stereo::Scene& scene, const stereo::SceneStripes& stripes,
-                const std::vector<stereo::SegmentPair>& pairs,
-                const std::vector<stereo::Blob>& blobs) {
-  const auto& left = stripes.left.segments;
-  const auto& right = stripes.right.segments;
-  const stereo::Rectification* r = stripes.rectification.get();
-  cv::Mat canvas = tools::SideBySide(
-      r ? stereo::RectifyImage(*r, scene.stripes.left, true) : scene.stripes.left,
-      r ? stereo::RectifyImage(*r, scene.stripes.right, false) : scene.stripes.right, 0.6);
-  std::vector<int> left_colour(left.size(), -1), right_colour(right.size(), -1);
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    left_colour[pairs[i].left] = static_cast<int>(i);
-    right_colour[pairs[i].right] = static_cast<int>(i);
-  }
-  auto draw = [&canvas](const stereo::StripeSegment& s, int offset, const cv::Scalar& c) {
-    for (int i = 0; i + 1 < s.length(); ++i) {
-      cv::line(canvas, cv::Point2f(s.x[i] + offset, float(s.y_first + i)),
-               cv::Point2f(s.x[i + 1] + offset, float(s.y_first + i + 1)), c, 1, cv::LINE_AA);
-    }
-  };
-  for (std::size_t i = 0; i < left.size(); ++i) {
-    draw(left[i], 0,
-         left_colour[i] < 0 ? cv::Scalar(110, 110, 110) : tools::PairColour(left_colour[i]));
-  }
-  for (std::size_t i = 0; i < right.size(); ++i) {
-    draw(right[i], scene.width,
-         right_colour[i] < 0 ? cv::Scalar(110, 110, 110) : tools::PairColour(right_colour[i]));
-  }
-  DrawBlobs(canvas, stripes, scene.table_z, scene.width, blobs);
-  return canvas;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -229,7 +164,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!overlay_out.empty()) {
-    const cv::Mat picture = Overlay(*scene, *stripes, matched->pairs, segmentation->blobs);
+    const cv::Mat picture =
+        tools::PerceptionOverlay(*scene, *stripes, matched->pairs, segmentation->blobs);
     if (auto w = tools::WritePng(overlay_out, picture); !w) {
       return tools::BadInput(kTool, w.error().message);
     }
