@@ -210,7 +210,8 @@ TEST(Perception, BlobScoreNamesTheFailures) {
   EXPECT_EQ(score.failures[2].truth_rows, 8);
   EXPECT_EQ(score.failures[1].truth_pairs, 0);
   EXPECT_EQ(score.failures[3].blobs, 2);
-  EXPECT_EQ(score.failures[4].blobs, 4);  // the spurious blob's id
+  EXPECT_EQ(score.failures[4].blob, 4);  // the spurious blob's id
+  EXPECT_EQ(score.failures[0].blob, -1);
   EXPECT_NEAR(score.failures[4].xy.y(), 0.5, 1e-12);
   // Summed over scenes, the failures are kept in scene order.
   stereo::BlobScore sum = score;

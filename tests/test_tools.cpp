@@ -363,6 +363,7 @@ TEST_F(StripeEvalTest, ScoresTheSceneAndListsTheBrokenOne) {
       for (const auto& f : b["failures"]) {
         ++kinds[f["kind"].get<std::string>()];
         EXPECT_EQ(f.contains("class"), f["kind"] != "spurious") << f;
+        EXPECT_EQ(f.contains("blob"), f["kind"] == "spurious") << f;
         if (f["kind"] == "missed") {
           EXPECT_EQ(f["blobs"], 0) << f;
         }

@@ -149,8 +149,8 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     ClassBlobScore& of_class = score.by_class[object.class_name];
     ++of_class.objects;
     auto fail = [&](const char* kind) {
-      BlobFailure f{kind, static_cast<int>(o), object.class_name, static_cast<int>(on[o].size()),
-                    object.center.head<2>()};
+      BlobFailure f{kind, static_cast<int>(o),    object.class_name, static_cast<int>(on[o].size()),
+                    -1,   object.center.head<2>()};
       SeenInBoth(truth, object.id, f.truth_pairs, f.truth_rows);
       score.failures.push_back(std::move(f));
     };
@@ -184,7 +184,7 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     }
   }
   for (const int b : spurious) {
-    score.failures.push_back({"spurious", -1, "", blobs[b].id, blobs[b].centroid.head<2>()});
+    score.failures.push_back({"spurious", -1, "", 0, blobs[b].id, blobs[b].centroid.head<2>()});
   }
   score.scenes_whole = score.whole == score.objects && score.spurious == 0 ? 1 : 0;
   return score;

@@ -117,8 +117,8 @@ void DrawFailures(cv::Mat& canvas, const stereo::Scene& scene, const stereo::Sce
       const stereo::TruthObject& o = truth.objects[f.object];
       DrawBox(canvas, stripes, scene.table_z, scene.width, o.center.head<2>(), o.yaw,
               o.size.head<2>(), o.size.z(), cv::Scalar(60, 60, 255), o.class_name + " " + f.kind);
-    } else if (f.object < 0 && f.blobs >= 0 && f.blobs < static_cast<int>(blobs.size())) {
-      const stereo::Blob& b = blobs[f.blobs];
+    } else if (f.blob >= 0 && f.blob < static_cast<int>(blobs.size())) {
+      const stereo::Blob& b = blobs[f.blob];
       DrawBox(canvas, stripes, scene.table_z, scene.width, b.centroid.head<2>(), b.yaw,
               b.size.head<2>(), b.height, cv::Scalar(0, 165, 255),
               std::to_string(b.id) + " spurious");

@@ -44,10 +44,12 @@ json BlobsJson(const stereo::BlobScore& b) {
 json FailuresJson(const stereo::BlobScore& b) {
   json failures = json::array();
   for (const stereo::BlobFailure& f : b.failures) {
-    json one = {{"kind", f.kind}, {"blobs", f.blobs}, {"xy_m", {f.xy.x(), f.xy.y()}}};
+    json one = {{"kind", f.kind}, {"xy_m", {f.xy.x(), f.xy.y()}}};
     if (f.object >= 0) {
-      one["object"] = f.object, one["class"] = f.class_name;
+      one["object"] = f.object, one["class"] = f.class_name, one["blobs"] = f.blobs;
       one["truth_pairs"] = f.truth_pairs, one["truth_rows"] = f.truth_rows;
+    } else {
+      one["blob"] = f.blob;
     }
     failures.push_back(std::move(one));
   }

@@ -13,9 +13,10 @@ namespace stripe_eval {
 nlohmann::json BlobsJson(const stereo::BlobScore& b);
 
 // A scene's objects not found whole and its spurious blobs (per_scene's "failures"): for each,
-// its `kind` (missed, split, merged, spurious), `blobs` (on the object; a spurious blob's id),
-// `xy_m` (the object's centre or the blob's centroid, world XY) and, for an object, its index in
-// truth.json's objects (`object`) and `class`.
+// its `kind` (missed, split, merged, spurious) and `xy_m` (the object's centre or the blob's
+// centroid, world XY); for an object, its index in truth.json's objects (`object`), `class`,
+// `blobs` (how many lie on it), `truth_pairs` and `truth_rows`; for a spurious blob, its id
+// (`blob`).
 nlohmann::json FailuresJson(const stereo::BlobScore& b);
 
 // The counts of BlobsJson's object (the errors are not in it: `merge` reads them from "sums").

@@ -42,7 +42,8 @@ struct BlobFailure {
   std::string kind;        // "missed", "split", "merged" or "spurious"
   int object = -1;         // its index in truth.objects (-1 for a spurious blob)
   std::string class_name;  // the object's class ("" for a spurious blob)
-  int blobs = 0;           // blobs on the object (split: 2 or more), or the spurious blob's id
+  int blobs = 0;           // blobs on the object (missed: 0, split: 2 or more, merged: 1)
+  int blob = -1;           // the spurious blob's id (-1 for an object)
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // the object's centre, or the blob's centroid
   // How much of the object the stripes show in both images (truth.json): its stripe pairs, and
   // their rows that both sides cover. An object hidden behind another, or crossed by one stripe
