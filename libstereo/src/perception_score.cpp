@@ -98,12 +98,19 @@ double Median(std::vector<double> values) {
 
 namespace {
 
-// The truth pairs of the object with this id (both sides on it), and their rows both sides cover.
-void SeenInBoth(const SceneTruth& truth, int object_id, int& pairs, int& rows) {
-  std::unordered_map<int, const TruthSegment*> by_id;
+using TruthSegmentsById = std::unordered_map<int, const TruthSegment*>;
+
+TruthSegmentsById SegmentsById(const SceneTruth& truth) {
+  TruthSegmentsById by_id;
   for (const auto* side : {&truth.segments_left, &truth.segments_right}) {
     for (const TruthSegment& t : *side) by_id.emplace(t.id, &t);
   }
+  return by_id;
+}
+
+// The truth pairs of the object with this id (both sides on it), and their rows both sides cover.
+void SeenInBoth(const SceneTruth& truth, const TruthSegmentsById& by_id, int object_id, int& pairs,
+                int& rows) {
   pairs = rows = 0;
   for (const TruthPair& p : truth.pairs) {
     const auto l = by_id.find(p.left), r = by_id.find(p.right);
@@ -129,6 +136,7 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
   score.objects = static_cast<int>(n);
   std::vector<std::vector<int>> on(n);
   std::vector<int> spurious;
+  std::optional<TruthSegmentsById> by_id;
   for (std::size_t b = 0; b < blobs.size(); ++b) {
     int owner = -1;
     double nearest = 1e300;
@@ -151,7 +159,8 @@ BlobScore ScoreBlobs(const std::vector<Blob>& blobs, const SceneTruth& truth,
     auto fail = [&](const char* kind) {
       BlobFailure f{kind, static_cast<int>(o),    object.class_name, static_cast<int>(on[o].size()),
                     -1,   object.center.head<2>()};
-      SeenInBoth(truth, object.id, f.truth_pairs, f.truth_rows);
+      if (!by_id) by_id = SegmentsById(truth);  // once, and only for a scene with a failure
+      SeenInBoth(truth, *by_id, object.id, f.truth_pairs, f.truth_rows);
       score.failures.push_back(std::move(f));
     };
     if (on[o].empty()) {
