@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plan/speech_audio.hpp"
+#include "plan/speech_recogniser.hpp"
 #include "speech_corpus.hpp"
 #include "stereo/file_io.hpp"
 #include "temp_folder.hpp"
@@ -92,6 +93,13 @@ TEST(HmiListen, RecordingAtSixteenAndEightKilohertz) {
     EXPECT_NEAR(start, onset, 0.1) << name;
     EXPECT_GT(j["words"][2]["end"].get<double>(), j["words"][2]["start"].get<double>());
     EXPECT_GT(j["confidence"].get<double>(), 0.5);
+    // The word check's margin (from the deciding decode, which need not be the one that gave
+    // the words and worst_word_margin): "there" lasts over 20 frames, and an understood command
+    // passed the check.
+    ASSERT_TRUE(j["scores"].contains("long_word_margin")) << name << ": " << j.dump();
+    EXPECT_GE(j["scores"]["long_word_margin"].get<double>(),
+              plan::RecogniserOptions{}.word_check_margin)
+        << name;
     // Reported (speed is a benchmark's business, not a test's: under load it varies).
     EXPECT_GT(j["real_time_factor"].get<double>(), 0.0);
   }

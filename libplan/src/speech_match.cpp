@@ -143,6 +143,7 @@ nlohmann::json UtteranceJson(const Utterance& u) {
     if (u.rejection_score) j["scores"]["rejection_score"] = *u.rejection_score;
     if (u.word_frames_margin) j["scores"]["word_frames_margin"] = *u.word_frames_margin;
     if (u.deciding_score) j["scores"]["deciding_score"] = *u.deciding_score;
+    if (u.long_word_margin) j["scores"]["long_word_margin"] = *u.long_word_margin;
     j["scores"]["noise_floor"] = u.noise_floor;
     if (u.anti_words_used) j["scores"]["anti_words_used"] = *u.anti_words_used;
   }
