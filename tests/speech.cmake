@@ -2,14 +2,12 @@
 # Real pocketsphinx everywhere: the recordings of pocketsphinx-testdata and speech synthesised at
 # test time with flite and espeak-ng (Debian packages of scripts/setup.sh).
 set(HMI_POCKETSPHINX_TESTDATA /usr/share/pocketsphinx/test/data)
-# The rejection test synthesises and decodes about 1560 recordings (the tuning half in three
-# voices and six held-out sets), the competitor search's third decode on most of them, in two
-# threads: 374 s on a busy 2-core machine before the fifth set (one thread: about 530 s), 981 s
-# with the fifth set on a 2-core machine also running an ASan build of the corpus tests and
-# other suites, 1059 s with the sixth set and en-us-nyc's tuning half at a load of about 3, so
-# 1800 s.
+# The rejection test synthesises and decodes about 600 recordings (the tuning half in three
+# voices, the first and sixth held-out sets; sets 2-5, about 960 more, are a disabled test run by
+# hand), the competitor search's third decode on most of them, in two threads: 270 s alone on a
+# quiet 2-core machine (all six sets: 1059 s at a load of about 3), so 1200 s.
 hmi_add_test(test_speech_corpus SOURCES test_speech_corpus.cpp LIBS plan::speech plan::plan
-  TIMEOUT 1800)
+  TIMEOUT 1200)
 hmi_add_test(test_speech_grammar SOURCES test_speech_grammar.cpp LIBS plan::speech plan::plan)
 hmi_add_test(test_speech_testdata SOURCES test_speech_testdata.cpp LIBS plan::speech plan::plan)
 target_compile_definitions(test_speech_testdata PRIVATE

@@ -5,7 +5,8 @@
 // clean flite speech and >= 90 % on the US espeak-ng voices. The rejection goal, >= 80 % of
 // out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, is checked as floors at
 // what is measured and as the goal where it is met: with the sixth round's rule it holds on all
-// six held-out sets (docs/speech.md, Rejection, sixth round).
+// six held-out sets (docs/speech.md, Rejection, sixth round). ctest checks the first and sixth
+// sets; sets 2-5 are checked by a disabled test, run by hand.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -213,6 +214,66 @@ double TunedThreshold(std::vector<double> in, std::vector<double> out) {
   return loosest < strictest ? -(strictest + loosest) / 2.0 : -strictest + 1e-9;
 }
 
+// A held-out set decoded: its sentences' judgements and what the sixth round measured there with
+// the whole rule (recordings flagged, in / out of grammar; its one held-out run).
+struct HeldOutSet {
+  const char* name;
+  Judged in, out;
+  int in_measured, out_measured;
+};
+
+const std::vector<Voice>& HeldOutVoices() {
+  static const std::vector<Voice> voices = {
+      {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
+  return voices;
+}
+// The second to sixth sets' voices: the first set's and flite rms.
+const std::vector<Voice>& FreshVoices() {
+  static const std::vector<Voice> voices = [] {
+    std::vector<Voice> v = HeldOutVoices();
+    v.push_back({"flite", "rms"});
+    return v;
+  }();
+  return voices;
+}
+
+// Prints each set's share flagged by the deciding score alone (at the shipped threshold) and by
+// the whole rule, and every set's sorted deciding scores.
+void PrintSets(const std::vector<std::tuple<std::string, const Judged*, const Judged*>>& sets,
+               double shipped) {
+  std::printf("%-28s %24s %24s\n", "set: in / out flagged", "deciding score alone", "whole rule");
+  for (const auto& [name, in, out] : sets) {
+    std::printf("%-28s %10.1f%% / %8.1f%% %10.1f%% / %8.1f%%\n", name.c_str(),
+                100 * FlaggedAt(in->margins, shipped), 100 * FlaggedAt(out->margins, shipped),
+                100 * in->Rejected(), 100 * out->Rejected());
+  }
+  for (const auto& [name, in, out] : sets) {
+    for (const auto& [side, j] : {std::pair{"in ", in}, {"out ", out}}) {
+      std::vector<double> v = j->margins;
+      std::sort(v.begin(), v.end());
+      std::printf("  %-20s", (side + name).c_str());
+      for (double x : v) std::printf(" %.2f", x);
+      std::printf("\n");
+    }
+  }
+}
+
+// The whole rule on a held-out set: recordings flagged, in / out of grammar, at most two more and
+// at least two fewer than measured, and issue 8's goal itself (<= 10 % / >= 80 %; it held on all
+// six sets when measured).
+void CheckSet(const HeldOutSet& set) {
+  std::printf(
+      "issue 8's goal, %s held-out set: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% "
+      "of in-grammar ones; measured (whole rule) %.1f %% / %.1f %%, recordings %d / %d of %d / "
+      "%d (the sixth round: %d / %d)\n",
+      set.name, 100 * set.out.Rejected(), 100 * set.in.Rejected(), set.in.rejected,
+      set.out.rejected, set.in.n, set.out.n, set.in_measured, set.out_measured);
+  EXPECT_LE(set.in.rejected, set.in_measured + 2) << set.name;
+  EXPECT_GE(set.out.rejected, set.out_measured - 2) << set.name;
+  EXPECT_LE(set.in.Rejected(), 0.10) << set.name;
+  EXPECT_GE(set.out.Rejected(), 0.80) << set.name;
+}
+
 // Issue 8: >= 80 % of out-of-grammar sentences flagged while <= 10 % of in-grammar ones are, on
 // sentences the rule was not chosen on. The rule (docs/speech.md, Rejection): the deciding score
 // under a threshold, an anti-word in the competitor search's best path, or (sixth round) a word
@@ -221,125 +282,83 @@ double TunedThreshold(std::vector<double> in, std::vector<double> out) {
 // tuning voice since then, and one of the held-out sets' voices: those sets' sentences, not
 // that voice, are held out), and measured once on the six held-out sets: the goal holds on all
 // six (the first had missed it by its in-grammar half with the fourth round's rule, 13.3 %).
-// Checked: the deciding score alone on sets 1-3, the whole rule on the original tuning half and
-// sets 1-6, floors about two recordings under what was measured, the goal itself where it was
-// met. The score's threshold is chosen on the original tuning half (its three voices) by the rule
-// that chose the shipped default and must agree with it. The sets: the first (35 + 35), the
-// second (30 + 30, also spoken by flite rms), the third (30 + 30, 20 near misses, a command with
-// a word the grammar lacks), the fourth, fifth and sixth (30 + 30, 24 near misses each), each
-// written before the round that first measured it was tried.
+// The sets: the first (35 + 35), the second (30 + 30, also spoken by flite rms), the third
+// (30 + 30, 20 near misses, a command with a word the grammar lacks), the fourth, fifth and sixth
+// (30 + 30, 24 near misses each), each written before the round that first measured it was
+// tried.
+//
+// This test, run by ctest, decodes the original tuning half (its three voices), the first set
+// (the one that had missed the goal) and the sixth (the newest, clean for both rules): about 600
+// recordings. It checks the score's threshold, chosen on the tuning half by the rule that chose
+// the shipped default, against the shipped one; the deciding score alone on the first set; the
+// whole rule on the tuning half and on both sets, floors about two recordings under what was
+// measured and the goal itself. Sets 2-5 (about 960 recordings, 6 minutes or more on a 2-core
+// machine) are checked the same way by DISABLED_RejectionOnHeldOutSetsTwoToFive, run by hand
+// after a change to the recogniser; ctest lists it as disabled.
 TEST_F(SpeechCorpus, RejectionOnHeldOutSentences) {
   namespace t = plan::testing;
   const std::vector<Voice> tuning_voices = {
       {"flite", "awb"}, {"espeak-ng", "en-us"}, {"espeak-ng", "en-us-nyc"}};
-  const std::vector<Voice> held_out_voices = {
-      {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
-  std::vector<Voice> fresh_voices = held_out_voices;
-  fresh_voices.push_back({"flite", "rms"});
   const Judged in_tuning = Judge(*this, tuning_voices, t::InGrammarTuning());
   const Judged out_tuning = Judge(*this, tuning_voices, t::OutOfGrammarTuning());
   const double tuned = TunedThreshold(in_tuning.margins, out_tuning.margins);
-  const Judged in_held = Judge(*this, held_out_voices, t::InGrammarHeldOut());
-  const Judged out_held = Judge(*this, held_out_voices, t::OutOfGrammarHeldOut());
-  const Judged in_fresh = Judge(*this, fresh_voices, t::InGrammarFreshHeldOut());
-  const Judged out_fresh = Judge(*this, fresh_voices, t::OutOfGrammarFreshHeldOut());
-  const Judged in_third = Judge(*this, fresh_voices, t::InGrammarThirdHeldOut());
-  const Judged out_third = Judge(*this, fresh_voices, t::OutOfGrammarThirdHeldOut());
-  const Judged in_fourth = Judge(*this, fresh_voices, t::InGrammarFourthHeldOut());
-  const Judged out_fourth = Judge(*this, fresh_voices, t::OutOfGrammarFourthHeldOut());
-  const Judged in_fifth = Judge(*this, fresh_voices, t::InGrammarFifthHeldOut());
-  const Judged out_fifth = Judge(*this, fresh_voices, t::OutOfGrammarFifthHeldOut());
-  const Judged in_sixth = Judge(*this, fresh_voices, t::InGrammarSixthHeldOut());
-  const Judged out_sixth = Judge(*this, fresh_voices, t::OutOfGrammarSixthHeldOut());
+  const HeldOutSet first{"first", Judge(*this, HeldOutVoices(), t::InGrammarHeldOut()),
+                         Judge(*this, HeldOutVoices(), t::OutOfGrammarHeldOut()), 8, 102};
+  const HeldOutSet sixth{"sixth", Judge(*this, FreshVoices(), t::InGrammarSixthHeldOut()),
+                         Judge(*this, FreshVoices(), t::OutOfGrammarSixthHeldOut()), 5, 100};
   const double shipped = recogniser_->Options().rejection_margin;
   std::printf("rejection threshold: tuned here %.2f, shipped %.2f; anti-words %zu, penalty %.1f\n",
               tuned, shipped, recogniser_->Options().anti_words,
               recogniser_->Options().anti_word_penalty);
-  std::printf("%-28s %24s %24s\n", "set: in / out flagged", "deciding score alone", "whole rule");
-  for (const auto& [name, in, out] : {std::tuple{"tuning", &in_tuning, &out_tuning},
-                                      {"first held out", &in_held, &out_held},
-                                      {"second held out", &in_fresh, &out_fresh},
-                                      {"third held out", &in_third, &out_third},
-                                      {"fourth held out", &in_fourth, &out_fourth},
-                                      {"fifth held out", &in_fifth, &out_fifth},
-                                      {"sixth held out", &in_sixth, &out_sixth}}) {
-    std::printf("%-28s %10.1f%% / %8.1f%% %10.1f%% / %8.1f%%\n", name,
-                100 * FlaggedAt(in->margins, shipped), 100 * FlaggedAt(out->margins, shipped),
-                100 * in->Rejected(), 100 * out->Rejected());
-  }
+  PrintSets({{"tuning", &in_tuning, &out_tuning},
+             {"first held out", &first.in, &first.out},
+             {"sixth held out", &sixth.in, &sixth.out}},
+            shipped);
   std::printf("original tuning half at the tuned threshold: %.1f %% / %.1f %%\n",
               100 * FlaggedAt(in_tuning.margins, tuned),
               100 * FlaggedAt(out_tuning.margins, tuned));
-  for (const auto& [name, j] : {std::pair{"in tuning", &in_tuning},
-                                {"out tuning", &out_tuning},
-                                {"in held out", &in_held},
-                                {"out held out", &out_held},
-                                {"in 2nd held", &in_fresh},
-                                {"out 2nd held", &out_fresh},
-                                {"in 3rd held", &in_third},
-                                {"out 3rd held", &out_third},
-                                {"in 4th held", &in_fourth},
-                                {"out 4th held", &out_fourth},
-                                {"in 5th held", &in_fifth},
-                                {"out 5th held", &out_fifth},
-                                {"in 6th held", &in_sixth},
-                                {"out 6th held", &out_sixth}}) {
-    std::vector<double> v = j->margins;
-    std::sort(v.begin(), v.end());
-    std::printf("  %-14s", name);
-    for (double x : v) std::printf(" %.2f", x);
-    std::printf("\n");
-  }
   EXPECT_NEAR(tuned, shipped, 0.05);
-  std::printf(
-      "issue 8's goal, held out: >= 80 %% of out-of-grammar sentences flagged, <= 10 %% of "
-      "in-grammar ones; measured (whole rule) %.1f %% / %.1f %% (first set), %.1f %% / %.1f %% "
-      "(second), %.1f %% / %.1f %% (third), %.1f %% / %.1f %% (fourth), %.1f %% / %.1f %% "
-      "(fifth), %.1f %% / %.1f %% (sixth)\n",
-      100 * out_held.Rejected(), 100 * in_held.Rejected(), 100 * out_fresh.Rejected(),
-      100 * in_fresh.Rejected(), 100 * out_third.Rejected(), 100 * in_third.Rejected(),
-      100 * out_fourth.Rejected(), 100 * in_fourth.Rejected(), 100 * out_fifth.Rejected(),
-      100 * in_fifth.Rejected(), 100 * out_sixth.Rejected(), 100 * in_sixth.Rejected());
-  std::printf(
-      "whole rule, recordings flagged (in / out of 105, 120): first %d / %d, second %d / "
-      "%d, third %d / %d, fourth %d / %d, fifth %d / %d, sixth %d / %d; tuning half %d / %d\n",
-      in_held.rejected, out_held.rejected, in_fresh.rejected, out_fresh.rejected, in_third.rejected,
-      out_third.rejected, in_fourth.rejected, out_fourth.rejected, in_fifth.rejected,
-      out_fifth.rejected, in_sixth.rejected, out_sixth.rejected, in_tuning.rejected,
-      out_tuning.rejected);
   // The deciding score alone (the sixth round's threshold, 2.09). First held-out set: 5 of 105
   // in-grammar and 83 of 105 out-of-grammar recordings flagged: at most 7, at least 81.
-  EXPECT_LE(FlaggedAt(in_held.margins, shipped), 7 / 105.0);
-  EXPECT_GE(FlaggedAt(out_held.margins, shipped), 81 / 105.0);
-  // Second held-out set: 4 of 120 and 80 of 120.
-  EXPECT_LE(FlaggedAt(in_fresh.margins, shipped), 6 / 120.0);
-  EXPECT_GE(FlaggedAt(out_fresh.margins, shipped), 78 / 120.0);
-  // Third held-out set: 3 of 120 and 43 of 120.
-  EXPECT_LE(FlaggedAt(in_third.margins, shipped), 5 / 120.0);
-  EXPECT_GE(FlaggedAt(out_third.margins, shipped), 41 / 120.0);
-  // The whole rule (rejected recordings, as measured with the sixth round's rule: threshold 2.09,
-  // penalty 85, the word check; the floors stand two recordings under, the goal itself where it
-  // was met). Tuning half, now with espeak-ng en-us-nyc: 5 of 75 in-grammar, 75 of 75
-  // out-of-grammar.
+  EXPECT_LE(FlaggedAt(first.in.margins, shipped), 7 / 105.0);
+  EXPECT_GE(FlaggedAt(first.out.margins, shipped), 81 / 105.0);
+  // The whole rule (the sixth round's: threshold 2.09, penalty 85, the word check). Tuning half,
+  // now with espeak-ng en-us-nyc: 5 of 75 in-grammar, 75 of 75 out-of-grammar.
+  std::printf("whole rule, tuning half: %d / %d of %d / %d\n", in_tuning.rejected,
+              out_tuning.rejected, in_tuning.n, out_tuning.n);
   EXPECT_LE(in_tuning.rejected, 7);
   EXPECT_GE(out_tuning.rejected, 73);
-  // Each held-out set: in-grammar and out-of-grammar recordings flagged when measured (the sixth
-  // round's one held-out run; the goal held on all six), at most two more and at least two fewer,
-  // and the goal itself. The fourth set was written before the competitor was tried, the fifth
-  // before the fifth round, the sixth before this round was tried or measured.
-  const struct {
-    const char* name;
-    const Judged *in, *out;
-    int in_measured, out_measured;
-  } sets[] = {{"first", &in_held, &out_held, 8, 102},   {"second", &in_fresh, &out_fresh, 6, 113},
-              {"third", &in_third, &out_third, 4, 102}, {"fourth", &in_fourth, &out_fourth, 6, 106},
-              {"fifth", &in_fifth, &out_fifth, 6, 102}, {"sixth", &in_sixth, &out_sixth, 5, 100}};
-  for (const auto& set : sets) {
-    EXPECT_LE(set.in->rejected, set.in_measured + 2) << set.name;
-    EXPECT_GE(set.out->rejected, set.out_measured - 2) << set.name;
-    EXPECT_LE(set.in->Rejected(), 0.10) << set.name;
-    EXPECT_GE(set.out->Rejected(), 0.80) << set.name;
-  }
+  CheckSet(first);
+  CheckSet(sixth);
+}
+
+// Held-out sets 2-5 (4 voices, 30 + 30 sentences each), as RejectionOnHeldOutSentences checks
+// the first and sixth: the deciding score alone on the second and third, the whole rule and the
+// goal on all four. Not run by ctest (about 960 recordings): `test_speech_corpus
+// --gtest_also_run_disabled_tests --gtest_filter='*RejectionOnHeldOutSetsTwoToFive'`.
+TEST_F(SpeechCorpus, DISABLED_RejectionOnHeldOutSetsTwoToFive) {
+  namespace t = plan::testing;
+  const HeldOutSet second{"second", Judge(*this, FreshVoices(), t::InGrammarFreshHeldOut()),
+                          Judge(*this, FreshVoices(), t::OutOfGrammarFreshHeldOut()), 6, 113};
+  const HeldOutSet third{"third", Judge(*this, FreshVoices(), t::InGrammarThirdHeldOut()),
+                         Judge(*this, FreshVoices(), t::OutOfGrammarThirdHeldOut()), 4, 102};
+  const HeldOutSet fourth{"fourth", Judge(*this, FreshVoices(), t::InGrammarFourthHeldOut()),
+                          Judge(*this, FreshVoices(), t::OutOfGrammarFourthHeldOut()), 6, 106};
+  const HeldOutSet fifth{"fifth", Judge(*this, FreshVoices(), t::InGrammarFifthHeldOut()),
+                         Judge(*this, FreshVoices(), t::OutOfGrammarFifthHeldOut()), 6, 102};
+  const double shipped = recogniser_->Options().rejection_margin;
+  PrintSets({{"second held out", &second.in, &second.out},
+             {"third held out", &third.in, &third.out},
+             {"fourth held out", &fourth.in, &fourth.out},
+             {"fifth held out", &fifth.in, &fifth.out}},
+            shipped);
+  // The deciding score alone (2.09). Second set: 4 of 120 in-grammar and 80 of 120
+  // out-of-grammar recordings flagged; third: 3 and 43.
+  EXPECT_LE(FlaggedAt(second.in.margins, shipped), 6 / 120.0);
+  EXPECT_GE(FlaggedAt(second.out.margins, shipped), 78 / 120.0);
+  EXPECT_LE(FlaggedAt(third.in.margins, shipped), 5 / 120.0);
+  EXPECT_GE(FlaggedAt(third.out.margins, shipped), 41 / 120.0);
+  for (const HeldOutSet* set : {&second, &third, &fourth, &fifth}) CheckSet(*set);
 }
 
 // The rejection rounds' tuning tool (docs/speech.md, Rejection, fifth and sixth rounds), not run
@@ -385,10 +404,7 @@ TEST_F(SpeechCorpus, DISABLED_RejectionTuningGrid) {
   std::string held = std::getenv("HMI_GRID_FIFTH") ? "5" : "";
   if (const char* sets = std::getenv("HMI_GRID_HELD_OUT")) held = sets;
   if (!held.empty()) {
-    const std::vector<Voice> first = {
-        {"flite", "slt"}, {"flite", "kal16"}, {"espeak-ng", "en-us-nyc"}};
-    std::vector<Voice> four = first;
-    four.push_back({"flite", "rms"});
+    const std::vector<Voice>&first = HeldOutVoices(), &four = FreshVoices();
     const std::vector<Part> sets = {
         {"1", first, t::InGrammarHeldOut(), t::OutOfGrammarHeldOut()},
         {"2", four, t::InGrammarFreshHeldOut(), t::OutOfGrammarFreshHeldOut()},
