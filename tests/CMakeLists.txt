@@ -7,17 +7,23 @@ add_custom_target(hmi_tests)
 
 # hmi_add_test(NAME SOURCES... LIBS libs... [TIMEOUT seconds]): one GoogleTest binary, its tests
 # known to ctest, each allowed TIMEOUT seconds (default 300).
+# COST (optional): ctest -j starts the costliest tests first, so that a long suite does not run
+# alone at the end while the other core waits (without a cost file from an earlier run, as on a
+# fresh clone, tests otherwise start in the order they are declared).
 function(hmi_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
+  endif()
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     HMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HMI_BINARY_DIR="${PROJECT_BINARY_DIR}")
   hmi_project_target(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT} COST ${ARG_COST})
   add_dependencies(hmi_tests ${name})
 endfunction()
 

@@ -7,7 +7,7 @@ set(HMI_POCKETSPHINX_TESTDATA /usr/share/pocketsphinx/test/data)
 # hand), the competitor search's third decode on most of them, in two threads: 270 s alone on a
 # quiet 2-core machine (all six sets: 1059 s at a load of about 3), so 1200 s.
 hmi_add_test(test_speech_corpus SOURCES test_speech_corpus.cpp LIBS plan::speech plan::plan
-  TIMEOUT 1200)
+  TIMEOUT 1200 COST 1000)
 hmi_add_test(test_speech_grammar SOURCES test_speech_grammar.cpp LIBS plan::speech plan::plan)
 hmi_add_test(test_speech_testdata SOURCES test_speech_testdata.cpp LIBS plan::speech plan::plan)
 target_compile_definitions(test_speech_testdata PRIVATE
