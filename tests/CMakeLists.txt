@@ -5,11 +5,11 @@ include(GoogleTest)
 
 add_custom_target(hmi_tests)
 
-# hmi_add_test(NAME SOURCES... LIBS libs... [TIMEOUT seconds]): one GoogleTest binary, its tests
-# known to ctest, each allowed TIMEOUT seconds (default 300).
-# COST (optional): ctest -j starts the costliest tests first, so that a long suite does not run
-# alone at the end while the other core waits (without a cost file from an earlier run, as on a
-# fresh clone, tests otherwise start in the order they are declared).
+# hmi_add_test(NAME SOURCES... LIBS libs... [TIMEOUT seconds] [COST c]): one GoogleTest binary,
+# its tests known to ctest, each allowed TIMEOUT seconds (default 300). ctest -j starts the tests
+# of highest COST (default 0) first, so that a long suite does not run alone at the end while the
+# other core waits (without a cost file from an earlier run, as on a fresh clone, tests otherwise
+# start in the order they are declared).
 function(hmi_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
